@@ -1,0 +1,106 @@
+"""Throughput of one task on one device, measured in one run:
+
+1. raw mujoco-warp physics steps/s on the task's compiled model (captured-graph replay),
+2. env steps/s through every manager with random actions,
+3. training steps/s of rsl-rl PPO (collection + learning),
+4. the ratio env steps/s / (raw physics steps/s / decimation): 1.0 means the managers are free.
+
+    python benchmarks/throughput.py --task Quadruped-Velocity --num_envs 8192
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+import torch
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+
+def _sync(device: str) -> None:
+    if device.startswith("cuda"):
+        torch.cuda.synchronize(device)
+
+
+def _timed(fn, reps: int, device: str) -> float:
+    _sync(device)
+    t0 = time.perf_counter()
+    for _ in range(reps):
+        fn()
+    _sync(device)
+    return time.perf_counter() - t0
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--task", required=True)
+    p.add_argument("--num_envs", type=int, default=4096)
+    p.add_argument("--device", default="auto")
+    p.add_argument("--physics_reps", type=int, default=200, help="env-steps worth of physics replays")
+    p.add_argument("--env_steps", type=int, default=200)
+    p.add_argument("--train_iterations", type=int, default=5)
+    p.add_argument("--json", default=None, help="also write the figures to this JSON file")
+    p.add_argument("overrides", nargs="*")
+    args = p.parse_args(argv)
+
+    from contact_explicit.rl.runner import Runner, make_env
+    from contact_explicit.tasks import load_task
+
+    task = load_task(args.task, [*args.overrides, f"env.num_envs={args.num_envs}"])
+    env = make_env(task, device=args.device, verbose=False)
+    device, n, dec = env.device, env.num_envs, env.sim.cfg.decimation
+    gpu = torch.cuda.get_device_name(device) if device.startswith("cuda") else "cpu"
+
+    # 1. Raw physics: the same captured graph the env replays (decimation substeps per replay).
+    env.sim.step()
+    t = _timed(env.sim.step, args.physics_reps, device)
+    raw_sps = n * dec * args.physics_reps / t
+
+    # 2. Full env step with random actions.
+    actions = torch.empty(n, env.num_actions, device=device)
+
+    def env_step():
+        actions.uniform_(-1.0, 1.0)
+        env.step(actions)
+
+    for _ in range(10):
+        env_step()
+    t = _timed(env_step, args.env_steps, device)
+    env_sps = n * args.env_steps / t
+
+    # 3. Training: rsl-rl collection + PPO update (no logging).
+    task.env.log_interval = task.agent.num_steps_per_env
+    runner = Runner(env, task.agent, task.name, log_dir=None, device=device)
+    runner.learn(1)  # warm-up: allocations, cuDNN autotune
+    _sync(device)
+    t0 = time.perf_counter()
+    runner.learn(args.train_iterations)
+    _sync(device)
+    train_sps = n * task.agent.num_steps_per_env * args.train_iterations / (time.perf_counter() - t0)
+
+    ratio = env_sps / (raw_sps / dec)
+    figures = {
+        "task": task.name, "device": gpu, "num_envs": n, "decimation": dec,
+        "physics_steps_per_s": raw_sps, "env_steps_per_s": env_sps, "train_steps_per_s": train_sps,
+        "env_to_physics_ratio": ratio,
+    }
+    print(f"\n{task.name} on {gpu}, {n} envs, decimation {dec}")
+    print(f"  raw physics (graph replay) : {raw_sps / 1e6:8.2f} M physics steps/s  "
+          f"(= {raw_sps / dec / 1e6:.2f} M env steps/s at decimation {dec})")
+    print(f"  env step, all managers     : {env_sps / 1e6:8.3f} M env steps/s")
+    print(f"  training (rsl-rl PPO)      : {train_sps / 1e6:8.3f} M steps/s")
+    print(f"  ratio env / (raw / dec)    : {ratio:8.3f}")
+    overflow = env.sim.overflow_report()
+    if overflow:
+        print(f"  warning: {overflow}")
+    if args.json:
+        Path(args.json).write_text(json.dumps(figures, indent=2))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,112 @@
+"""Commands: goal generators with per-environment resampling timers and tracking metrics."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import torch
+
+from contact_explicit.managers.manager_base import ManagerBase, ManagerTerm
+from contact_explicit.managers.term_cfg import CommandTermCfg
+
+if TYPE_CHECKING:
+    from contact_explicit.envs.manager_based_rl_env import ManagerBasedRlEnv
+
+
+class CommandTerm(ManagerTerm):
+    """A command. Subclasses implement :meth:`_resample` (masked) and :meth:`_update_metrics`.
+
+    ``time_left`` (num_envs,) counts down every step; where it runs out the command is
+    resampled and the timer redrawn from ``resampling_time_range``. ``metrics`` holds
+    per-environment running values (num_envs,) summed over the episode and logged at its end
+    as per-step means.
+    """
+
+    cfg: CommandTermCfg
+
+    def __init__(self, env: "ManagerBasedRlEnv", cfg: CommandTermCfg, name: str = ""):
+        super().__init__(env, cfg, name)
+        self.time_left = torch.zeros(self.num_envs, device=self.device)
+        self.metrics: dict[str, torch.Tensor] = {}
+        self._steps = torch.zeros(self.num_envs, device=self.device)
+
+    @property
+    def command(self) -> torch.Tensor:
+        """The command tensor, (num_envs, ...)."""
+        raise NotImplementedError
+
+    def _resample(self, env_mask: torch.Tensor) -> None:
+        """Draw new commands where ``env_mask`` (num_envs,) is set; leave the others unchanged."""
+        raise NotImplementedError
+
+    def _update_metrics(self) -> None:
+        """Accumulate per-step tracking metrics into :attr:`metrics`."""
+
+    def _update(self, dt: float) -> None:
+        """Per-step update of command state that is not a resampling (e.g. heading control)."""
+
+    def _draw_time(self, env_mask: torch.Tensor) -> None:
+        lo, hi = self.cfg.resampling_time_range
+        new = torch.rand(self.num_envs, device=self.device) * (hi - lo) + lo
+        self.time_left = torch.where(env_mask, new, self.time_left)
+
+    def compute(self, dt: float) -> None:
+        self._update_metrics()
+        self._steps += 1
+        self.time_left -= dt
+        expired = self.time_left <= 0.0
+        self._draw_time(expired)
+        self._resample(expired)
+        self._update(dt)
+
+    def reset(self, env_mask: torch.Tensor) -> None:
+        for m in self.metrics.values():
+            m.masked_fill_(env_mask, 0.0)
+        self._steps.masked_fill_(env_mask, 0.0)
+        self._draw_time(env_mask)
+        self._resample(env_mask)
+
+    def episode_metrics(self) -> dict[str, torch.Tensor]:
+        """Per-step mean of each metric over the running episode, (num_envs,) each."""
+        steps = self._steps.clamp(min=1)
+        return {k: v / steps for k, v in self.metrics.items()}
+
+    def __call__(self, env, *args):
+        return self.command
+
+
+class CommandManager(ManagerBase):
+    """Steps every command term and exposes them by name: ``env.command_manager.get("base_velocity")``."""
+
+    title = "Commands"
+
+    def __init__(self, terms: dict[str, CommandTermCfg], env: "ManagerBasedRlEnv"):
+        super().__init__(terms, env, section="env.commands")
+        for name, term in self.terms.items():
+            if not isinstance(term, CommandTerm):
+                raise TypeError(f"env.commands.{name}.func must be a CommandTerm class, got {term!r}")
+
+    def get(self, name: str) -> CommandTerm:
+        if name not in self.terms:
+            raise KeyError(f"unknown command '{name}'; valid: {', '.join(self.terms) or '(none)'}")
+        return self.terms[name]
+
+    def compute(self, dt: float) -> None:
+        for term in self.terms.values():
+            term.compute(dt)
+
+    def reset(self, env_mask: torch.Tensor) -> None:
+        for term in self.terms.values():
+            term.reset(env_mask)
+
+    def episode_metrics(self) -> dict[str, torch.Tensor]:
+        out = {}
+        for name, term in self.terms.items():
+            out.update({f"Metrics/{name}/{k}": v for k, v in term.episode_metrics().items()})
+        return out
+
+    def table_header(self):
+        return ("term", "class", "resampling (s)")
+
+    def table_rows(self):
+        return [(n, type(t).__qualname__, self.cfgs[n].resampling_time_range) for n, t in self.terms.items()]

@@ -1,0 +1,65 @@
+"""Action terms."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import torch
+
+from contact_explicit.managers.action_manager import ActionTerm
+from contact_explicit.utils.config import ConfigError
+
+
+class JointPositionAction(ActionTerm):
+    """Joint-position targets for MuJoCo position actuators (the PD runs inside the physics).
+
+    ``target = offset + scale * a`` with ``offset`` the default pose (or 0), optionally
+    low-pass filtered: ``filtered = alpha * target + (1 - alpha) * filtered_prev``.
+    """
+
+    @dataclass
+    class Params:
+        joints: str = ".*"
+        """Regular expression over joint names this term drives (in joint order)."""
+        scale: float = 0.25
+        """Action scale (rad per unit action)."""
+        use_default_offset: bool = True
+        """Add the robot's default joint pose to the scaled action."""
+        ema_alpha: float = 1.0
+        """Exponential filter weight of the new target; 1 disables the filter."""
+        clip: float | None = None
+        """Clip raw actions to [-clip, clip] before scaling."""
+
+    def __init__(self, env, cfg, name=""):
+        super().__init__(env, cfg, name)
+        p = self.params
+        if not 0.0 < p.ema_alpha <= 1.0:
+            raise ConfigError(f"{name}.params.ema_alpha must be in (0, 1], got {p.ema_alpha}")
+        robot = env.robot
+        joints = robot.find_joints(p.joints)
+        act_of = dict(zip(robot.actuated_joints, robot.actuator_ids))
+        missing = [robot.joint_names[j] for j in joints if j not in act_of]
+        if missing:
+            raise ConfigError(f"{name}: joints without a position actuator: {', '.join(missing)}")
+        self.joint_ids = joints
+        self.actuator_ids = [act_of[j] for j in joints]
+        self.action_dim = len(joints)
+        self.offset = robot.default_joint_pos[joints].clone() if p.use_default_offset else torch.zeros(len(joints), device=self.device)
+        self.target = self.offset.expand(self.num_envs, -1).clone()
+        """Joint targets sent to the actuators, (num_envs, action_dim)."""
+
+    def process(self, actions: torch.Tensor) -> None:
+        p = self.params
+        if p.clip is not None:
+            actions = actions.clamp(-p.clip, p.clip)
+        new = self.offset + p.scale * actions
+        if p.ema_alpha < 1.0:
+            self.target.mul_(1.0 - p.ema_alpha).add_(new, alpha=p.ema_alpha)
+        else:
+            self.target.copy_(new)
+
+    def apply(self) -> None:
+        self.env.sim.ctrl_target[:, self.actuator_ids] = self.target
+
+    def reset(self, env_mask: torch.Tensor) -> None:
+        self.target.copy_(torch.where(env_mask[:, None], self.offset, self.target))

@@ -1,0 +1,3 @@
+"""Command terms."""
+
+from contact_explicit.mdp.commands.velocity import UniformVelocityCommand

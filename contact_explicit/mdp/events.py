@@ -1,0 +1,143 @@
+"""Event terms: ``func(env, env_mask, **params)`` changing state or model fields where the mask is set.
+
+Every write is masked with ``torch.where`` over all environments, so events never need to know
+on the host which environments they act on.
+"""
+
+from __future__ import annotations
+
+import re
+from typing import TYPE_CHECKING
+
+import torch
+
+from contact_explicit.utils.config import ConfigError
+from contact_explicit.utils.math import quat_from_euler_xyz, quat_mul
+
+if TYPE_CHECKING:
+    from contact_explicit.envs import ManagerBasedRlEnv
+
+_POSE_KEYS = ("x", "y", "z", "roll", "pitch", "yaw")
+
+
+def _uniform(env, ranges: dict[str, tuple[float, float]], keys=_POSE_KEYS) -> torch.Tensor:
+    """(num_envs, len(keys)) samples; a key missing from ``ranges`` samples 0."""
+    for k in ranges:
+        if k not in keys:
+            raise ConfigError(f"unknown range key '{k}'; valid: {', '.join(keys)}")
+    lo = torch.tensor([ranges.get(k, (0.0, 0.0))[0] for k in keys], device=env.device)
+    hi = torch.tensor([ranges.get(k, (0.0, 0.0))[1] for k in keys], device=env.device)
+    return torch.rand(env.num_envs, len(keys), device=env.device) * (hi - lo) + lo
+
+
+def reset_root_state_uniform(env: "ManagerBasedRlEnv", env_mask: torch.Tensor,
+                             pose_range: dict[str, tuple[float, float]],
+                             velocity_range: dict[str, tuple[float, float]] | None = None) -> None:
+    """Base pose = default + uniform offsets (x, y, z, roll, pitch, yaw); velocity uniform."""
+    robot = env.robot
+    pose = _uniform(env, pose_range)
+    pos = robot.default_root_pos + pose[:, :3]
+    quat = quat_mul(robot.default_root_quat.expand(env.num_envs, 4), quat_from_euler_xyz(pose[:, 3], pose[:, 4], pose[:, 5]))
+    vel = _uniform(env, velocity_range or {})
+    robot.write_root_state(env_mask, pos, quat, vel[:, :3], vel[:, 3:])
+
+
+def reset_joints_by_scale(env: "ManagerBasedRlEnv", env_mask: torch.Tensor,
+                          position_range: tuple[float, float] = (1.0, 1.0),
+                          velocity_range: tuple[float, float] = (0.0, 0.0)) -> None:
+    """Joint positions = default * U(position_range), clamped to limits; velocities U(velocity_range)."""
+    robot = env.robot
+    shape = (env.num_envs, robot.num_joints)
+    scale = torch.rand(shape, device=env.device) * (position_range[1] - position_range[0]) + position_range[0]
+    pos = (robot.default_joint_pos * scale).clamp(robot.joint_limits[:, 0], robot.joint_limits[:, 1])
+    vel = torch.rand(shape, device=env.device) * (velocity_range[1] - velocity_range[0]) + velocity_range[0]
+    robot.write_joint_state(env_mask, pos, vel)
+
+
+def push_by_setting_velocity(env: "ManagerBasedRlEnv", env_mask: torch.Tensor,
+                             velocity_range: dict[str, tuple[float, float]]) -> None:
+    """Add a random base velocity (x, y, z, roll, pitch, yaw keys) where the mask is set."""
+    robot = env.robot
+    dv = _uniform(env, velocity_range)
+    robot.write_root_state(env_mask, robot.root_pos_w.clone(), robot.root_quat_w.clone(),
+                           robot.root_lin_vel_w + dv[:, :3], robot.root_ang_vel_b + dv[:, 3:])
+
+
+def _geom_ids(env, pattern: str) -> list[int]:
+    mjm = env.sim.mj_model
+    names = [mjm.geom(i).name for i in range(mjm.ngeom)]
+    ids = [i for i, n in enumerate(names) if n and re.fullmatch(pattern, n)]
+    if not ids:
+        raise ConfigError(f"geom pattern '{pattern}' matches no geom; geoms: {', '.join(n for n in names if n)}")
+    return ids
+
+
+def _body_ids(env, pattern: str) -> list[int]:
+    mjm = env.sim.mj_model
+    names = [mjm.body(i).name for i in range(mjm.nbody)]
+    ids = [i for i, n in enumerate(names) if n and re.fullmatch(pattern, n)]
+    if not ids:
+        raise ConfigError(f"body pattern '{pattern}' matches no body; bodies: {', '.join(names)}")
+    return ids
+
+
+def _field(env, name: str) -> tuple[torch.Tensor, torch.Tensor]:
+    if name not in env.sim.model_fields:
+        raise ConfigError(f"model field '{name}' is not batched; add it to sim.batched_fields "
+                          f"(batched: {', '.join(env.sim.model_fields)})")
+    return env.sim.model_fields[name], env.sim.default_model_fields[name]
+
+
+def randomize_friction(env: "ManagerBasedRlEnv", env_mask: torch.Tensor, friction_range: tuple[float, float],
+                       geoms: str = ".*") -> None:
+    """Sliding friction of the matching geoms ~ U(friction_range), one draw per env and geom."""
+    field, _ = _field(env, "geom_friction")
+    ids = _geom_ids(env, geoms)
+    new = torch.rand(env.num_envs, len(ids), device=env.device) * (friction_range[1] - friction_range[0]) + friction_range[0]
+    field[:, ids, 0] = torch.where(env_mask[:, None], new, field[:, ids, 0])
+
+
+def randomize_body_mass(env: "ManagerBasedRlEnv", env_mask: torch.Tensor, bodies: str,
+                        mass_add_range: tuple[float, float] = (0.0, 0.0),
+                        com_range: tuple[float, float] = (0.0, 0.0)) -> None:
+    """Add U(mass_add_range) kg to the default mass and U(com_range) m to each CoM axis.
+
+    Refreshes mass-derived constants (eager ``set_const``): use it as a ``startup`` event.
+    """
+    ids = _body_ids(env, bodies)
+    mass, mass0 = _field(env, "body_mass")
+    ipos, ipos0 = _field(env, "body_ipos")
+    inertia, inertia0 = _field(env, "body_inertia")
+    m = env_mask[:, None]
+    dm = torch.rand(env.num_envs, len(ids), device=env.device) * (mass_add_range[1] - mass_add_range[0]) + mass_add_range[0]
+    new_mass = mass0[:, ids] + dm
+    mass[:, ids] = torch.where(m, new_mass, mass[:, ids])
+    # Inertia scales with mass at fixed shape.
+    inertia[:, ids] = torch.where(m[..., None], inertia0[:, ids] * (new_mass / mass0[:, ids].clamp(min=1e-9))[..., None],
+                                  inertia[:, ids])
+    dc = torch.rand(env.num_envs, len(ids), 3, device=env.device) * (com_range[1] - com_range[0]) + com_range[0]
+    ipos[:, ids] = torch.where(m[..., None], ipos0[:, ids] + dc, ipos[:, ids])
+    env.sim.recompute_constants()
+
+
+def randomize_actuator_gains(env: "ManagerBasedRlEnv", env_mask: torch.Tensor,
+                             kp_scale_range: tuple[float, float] = (1.0, 1.0),
+                             kd_scale_range: tuple[float, float] = (1.0, 1.0)) -> None:
+    """Scale position-actuator stiffness and damping from their defaults (motor strength)."""
+    gain, gain0 = _field(env, "actuator_gainprm")
+    bias, bias0 = _field(env, "actuator_biasprm")
+    nu = gain.shape[1]
+    kp = torch.rand(env.num_envs, nu, device=env.device) * (kp_scale_range[1] - kp_scale_range[0]) + kp_scale_range[0]
+    kd = torch.rand(env.num_envs, nu, device=env.device) * (kd_scale_range[1] - kd_scale_range[0]) + kd_scale_range[0]
+    m = env_mask[:, None]
+    gain[:, :, 0] = torch.where(m, gain0[:, :, 0] * kp, gain[:, :, 0])
+    bias[:, :, 1] = torch.where(m, bias0[:, :, 1] * kp, bias[:, :, 1])
+    bias[:, :, 2] = torch.where(m, bias0[:, :, 2] * kd, bias[:, :, 2])
+
+
+def randomize_joint_damping(env: "ManagerBasedRlEnv", env_mask: torch.Tensor,
+                            scale_range: tuple[float, float] = (1.0, 1.0)) -> None:
+    """Scale every dof's damping from its default by U(scale_range)."""
+    damping, damping0 = _field(env, "dof_damping")
+    s = torch.rand_like(damping) * (scale_range[1] - scale_range[0]) + scale_range[0]
+    damping.copy_(torch.where(env_mask[:, None], damping0 * s, damping))

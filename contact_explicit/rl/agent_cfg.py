@@ -1,0 +1,32 @@
+"""Agent (rsl-rl runner) configuration."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+
+@dataclass
+class AgentCfg:
+    """rsl-rl OnPolicyRunner settings; ``algorithm``, ``actor`` and ``critic`` are rsl-rl's own kwargs."""
+
+    num_steps_per_env: int = 24
+    """Rollout length per environment and iteration."""
+    max_iterations: int = 1500
+    """Learning iterations of a run (``--max_iterations`` overrides)."""
+    save_interval: int = 100
+    """Iterations between checkpoints."""
+    experiment_name: str = ""
+    """Log folder name under ``logs/``; empty uses the task name."""
+    obs_groups: dict[str, list[str]] = field(default_factory=lambda: {"actor": ["policy"], "critic": ["critic"]})
+    """Which observation groups the actor and the critic read."""
+    algorithm: dict[str, Any] = field(default_factory=dict)
+    """PPO kwargs with ``class_name`` (default EntropyDecayPPO)."""
+    actor: dict[str, Any] = field(default_factory=dict)
+    """Actor model kwargs with ``class_name`` (e.g. RNNModel with rnn_type gru)."""
+    critic: dict[str, Any] = field(default_factory=dict)
+    """Critic model kwargs with ``class_name``."""
+    logger: str = "tensorboard"
+    """rsl-rl log writer: tensorboard, wandb or neptune."""
+    init_at_random_ep_len: bool = True
+    """Start training with random episode lengths to decorrelate resets."""

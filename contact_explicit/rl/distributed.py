@@ -1,0 +1,53 @@
+"""Per-process settings under ``torchrun``: device, seed and which rank writes.
+
+rsl-rl's runner enables its distributed PPO by itself when ``WORLD_SIZE > 1`` (NCCL gradient
+averaging); each rank builds its own environments on ``cuda:LOCAL_RANK`` with its own seed and
+only rank 0 logs and saves.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+
+from contact_explicit.utils.config import ConfigError
+
+#: NVLink multicast (NVLS) is off on the lent multi-GPU machines; set before NCCL initialises.
+NCCL_DEFAULTS = {"NCCL_NVLS_ENABLE": "0"}
+
+
+@dataclass
+class DistributedContext:
+    """What one process of a (possibly single-process) run uses."""
+
+    world_size: int
+    """Number of processes (GPUs)."""
+    rank: int
+    """Global rank of this process."""
+    local_rank: int
+    """Rank on this host (selects the GPU)."""
+    device: str
+    """Torch/warp device of this process."""
+    seed: int
+    """Seed of this process (base seed + rank, so ranks sample different experience)."""
+
+    @property
+    def is_main(self) -> bool:
+        """Only rank 0 writes logs and checkpoints."""
+        return self.rank == 0
+
+
+def distributed_context(device: str, seed: int, environ: dict | None = None) -> DistributedContext:
+    """Read torchrun's ``WORLD_SIZE``, ``RANK`` and ``LOCAL_RANK``; pick device and seed."""
+    env = os.environ if environ is None else environ
+    world_size = int(env.get("WORLD_SIZE", "1"))
+    rank = int(env.get("RANK", "0"))
+    local_rank = int(env.get("LOCAL_RANK", "0"))
+    if world_size > 1:
+        if device not in ("auto", "cuda") and device != f"cuda:{local_rank}":
+            raise ConfigError(f"--device {device} conflicts with torchrun: rank {rank} must use cuda:{local_rank} "
+                              "(pass --device auto or cuda)")
+        device = f"cuda:{local_rank}"
+        for k, v in NCCL_DEFAULTS.items():
+            env.setdefault(k, v)
+    return DistributedContext(world_size, rank, local_rank, device, seed + rank)

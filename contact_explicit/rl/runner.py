@@ -1,0 +1,125 @@
+"""rsl-rl's OnPolicyRunner with atomic, self-describing checkpoints and a one-line progress report."""
+
+from __future__ import annotations
+
+import contextlib
+import copy
+import io
+import os
+import statistics
+import time
+from pathlib import Path
+
+import torch
+from rsl_rl.runners import OnPolicyRunner
+
+from contact_explicit.rl.agent_cfg import AgentCfg
+from contact_explicit.utils.config import ConfigError, resolve_callable, to_dict
+
+
+def build_train_cfg(agent: AgentCfg) -> dict:
+    """The dict rsl-rl's runner takes (a fresh copy: the runner mutates it)."""
+    cfg = {
+        "num_steps_per_env": agent.num_steps_per_env,
+        "save_interval": agent.save_interval,
+        "obs_groups": copy.deepcopy(agent.obs_groups),
+        "logger": agent.logger,
+        "algorithm": {"class_name": "contact_explicit.rl.ppo:EntropyDecayPPO", **copy.deepcopy(agent.algorithm)},
+        "actor": copy.deepcopy(agent.actor),
+        "critic": copy.deepcopy(agent.critic),
+    }
+    return cfg
+
+
+def checkpoint_signature(env) -> dict:
+    """What a checkpoint must agree with to be loaded into ``env``."""
+    return {
+        "obs_dims": {k: int(v) for k, v in env.observation_manager.group_dims.items()},
+        "num_actions": int(env.num_actions),
+    }
+
+
+class Runner(OnPolicyRunner):
+    """OnPolicyRunner that writes checkpoints atomically with the task name and observation sizes,
+    checks them on load, and prints one progress line per iteration."""
+
+    def __init__(self, env, agent: AgentCfg, task_name: str, log_dir: str | None, device: str,
+                 task_dict: dict | None = None):
+        self.task_name = task_name
+        self.task_dict = task_dict
+        self.max_iterations_hint = agent.max_iterations
+        try:
+            super().__init__(env, build_train_cfg(agent), log_dir=log_dir, device=device)
+        except TypeError as err:
+            # rsl-rl passes unknown config keys on as keyword arguments.
+            raise ConfigError(f"agent config: {err} (check agent.algorithm / agent.actor / agent.critic keys)") from None
+        self._wrap_logger()
+
+    # Progress ------------------------------------------------------------------------------
+
+    def _wrap_logger(self) -> None:
+        log_fn = self.logger.log
+        start = time.time()
+
+        def concise_log(**kw):
+            with contextlib.redirect_stdout(io.StringIO()):
+                log_fn(**kw)
+            if self.logger.writer is None:
+                return
+            it, total = kw["it"], kw["total_it"]
+            steps = self.cfg["num_steps_per_env"] * self.env.num_envs * self.logger.gpu_world_size
+            fps = steps / max(kw["collect_time"] + kw["learn_time"], 1e-9)
+            rew = statistics.mean(self.logger.rewbuffer) if len(self.logger.rewbuffer) else float("nan")
+            length = statistics.mean(self.logger.lenbuffer) if len(self.logger.lenbuffer) else float("nan")
+            done = it + 1 - kw["start_it"]
+            eta = (time.time() - start) / done * (total - kw["start_it"] - done)
+            print(f"[{self.task_name}] it {it + 1}/{total}  {fps / 1e3:.0f}k steps/s  reward {rew:.2f}  "
+                  f"ep len {length:.0f}  entropy {kw['loss_dict'].get('entropy_coef', float('nan')):.4f}  "
+                  f"eta {eta / 60:.1f} min", flush=True)
+
+        self.logger.log = concise_log
+
+    # Checkpoints ---------------------------------------------------------------------------
+
+    def save(self, path: str, infos: dict | None = None) -> None:
+        infos = {**(infos or {}), "task": self.task_name, **checkpoint_signature(self.env)}
+        if self.task_dict is not None:
+            infos["task_cfg"] = self.task_dict
+        tmp = f"{path}.tmp{os.getpid()}"
+        super().save(tmp, infos)
+        os.replace(tmp, path)  # a crash mid-write never leaves a truncated checkpoint behind
+
+    def load(self, path: str, load_cfg: dict | None = None, strict: bool = True, map_location: str | None = None) -> dict:
+        check_checkpoint(path, self.task_name, self.env, map_location=map_location or self.device)
+        return super().load(path, load_cfg, strict, map_location=map_location or self.device)
+
+
+def check_checkpoint(path: str | os.PathLike, task_name: str, env, map_location: str = "cpu") -> dict:
+    """Fail with a clear message when ``path`` is missing or was trained for another task or sizes."""
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError(f"checkpoint '{path}' does not exist")
+    try:
+        data = torch.load(path, weights_only=False, map_location=map_location)
+    except Exception as err:
+        raise ConfigError(f"checkpoint '{path}' cannot be read: {err}") from None
+    infos = data.get("infos") or {}
+    ckpt_task = infos.get("task")
+    if ckpt_task is not None and ckpt_task != task_name:
+        raise ConfigError(f"checkpoint '{path}' was trained for task '{ckpt_task}', not '{task_name}'; "
+                          f"run with --task {ckpt_task}")
+    want = checkpoint_signature(env)
+    for key in ("obs_dims", "num_actions"):
+        if key in infos and infos[key] != want[key]:
+            raise ConfigError(f"checkpoint '{path}' has {key}={infos[key]} but task '{task_name}' has {want[key]}")
+    return infos
+
+
+def make_env(task, device: str = "auto", verbose: bool = True):
+    """Build the task's environment class from its config."""
+    env_cls = resolve_callable(task.env_class, "task.env_class")
+    return env_cls(task.env, device=device, verbose=verbose)
+
+
+def task_to_dict(task) -> dict:
+    return to_dict(task)

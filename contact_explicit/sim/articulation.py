@@ -1,0 +1,181 @@
+"""Named, batched views of the robot inside a :class:`Simulation` (base, joints, end-effectors)."""
+
+from __future__ import annotations
+
+import re
+
+import mujoco
+import torch
+
+from contact_explicit.robots.robot_cfg import RobotCfg
+from contact_explicit.sim.scene import EE_SENSOR, Scene
+from contact_explicit.sim.simulation import Simulation
+from contact_explicit.utils.config import ConfigError
+from contact_explicit.utils.math import quat_apply_inverse
+
+
+def _index(sel: list[int]) -> slice | list[int]:
+    """A slice when the addresses are contiguous (views, no gather), else the list."""
+    if sel and sel == list(range(sel[0], sel[0] + len(sel))):
+        return slice(sel[0], sel[0] + len(sel))
+    return sel
+
+
+class Articulation:
+    """The floating-base robot: state views in named terms, shapes ``(num_envs, ...)``.
+
+    Frames: ``_w`` world, ``_b`` base (body) frame. Joint order is MJCF order of the robot's
+    hinge/slide joints; end-effector order is the robot config's.
+    """
+
+    def __init__(self, scene: Scene, sim: Simulation):
+        self.cfg: RobotCfg = scene.robot
+        self.sim = sim
+        mjm = sim.mj_model
+        device = sim.device
+        self.base_body_id = mujoco.mj_name2id(mjm, mujoco.mjtObj.mjOBJ_BODY, self.cfg.base_body)
+        if self.base_body_id < 0:
+            raise ConfigError(f"robot '{self.cfg.name}': base_body '{self.cfg.base_body}' is not a body of the MJCF")
+        free = [j for j in range(mjm.njnt) if mjm.jnt_type[j] == int(mujoco.mjtJoint.mjJNT_FREE)
+                and mjm.jnt_bodyid[j] == self.base_body_id]
+        if not free:
+            raise ConfigError(f"robot '{self.cfg.name}': base body '{self.cfg.base_body}' has no free joint")
+        self.root_qpos_adr = int(mjm.jnt_qposadr[free[0]])
+        self.root_dof_adr = int(mjm.jnt_dofadr[free[0]])
+
+        joints = [j for j in range(mjm.njnt) if int(mjm.jnt_type[j]) in (int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE))]
+        self.joint_names: list[str] = [mjm.joint(j).name for j in joints]
+        self.num_joints = len(joints)
+        self._qpos_idx = _index([int(mjm.jnt_qposadr[j]) for j in joints])
+        self._dof_idx = _index([int(mjm.jnt_dofadr[j]) for j in joints])
+
+        # Actuators driving robot joints, in joint order.
+        act_of_joint = {int(mjm.actuator_trnid[a, 0]): a for a in range(mjm.nu)
+                        if int(mjm.actuator_trntype[a]) == int(mujoco.mjtTrn.mjTRN_JOINT)}
+        self.actuated_joints = [i for i, j in enumerate(joints) if j in act_of_joint]
+        self.actuator_ids = [act_of_joint[joints[i]] for i in self.actuated_joints]
+
+        default = torch.zeros(self.num_joints)
+        for i, name in enumerate(self.joint_names):
+            for pattern, value in self.cfg.default_joint_pos.items():
+                if re.fullmatch(pattern, name):
+                    default[i] = value
+                    break
+        self.default_joint_pos = default.to(device)
+        """Default joint angles, (num_joints,)."""
+        self.joint_limits = torch.tensor(mjm.jnt_range[joints], dtype=torch.float32, device=device)
+        """Joint position limits, (num_joints, 2)."""
+        self.default_root_pos = torch.tensor(self.cfg.init_pos, dtype=torch.float32, device=device)
+        self.default_root_quat = torch.tensor(self.cfg.init_quat, dtype=torch.float32, device=device)
+        self.effort_limits = torch.tensor(
+            [mjm.actuator_forcerange[a, 1] if mjm.actuator_forcelimited[a] else float("inf") for a in self.actuator_ids],
+            dtype=torch.float32, device=device)
+        """Torque limit per actuated joint, (num_actuated,)."""
+
+        self.ee_names = [ee.name for ee in self.cfg.end_effectors]
+        self.num_ee = len(self.ee_names)
+        self.ee_site_ids = [mujoco.mj_name2id(mjm, mujoco.mjtObj.mjOBJ_SITE, ee.site) for ee in self.cfg.end_effectors]
+        for ee, sid in zip(self.cfg.end_effectors, self.ee_site_ids):
+            if sid < 0:
+                raise ConfigError(f"robot '{self.cfg.name}': end-effector '{ee.name}' names site '{ee.site}', which the MJCF lacks")
+        self._ee_sites = _index(self.ee_site_ids)
+        self.ee_geom_ids = [mujoco.mj_name2id(mjm, mujoco.mjtObj.mjOBJ_GEOM, ee.geom) for ee in self.cfg.end_effectors]
+        ee_sensor = scene.sensors[EE_SENSOR]
+        self._ee_found = _index(ee_sensor.found_adr)
+        self._ee_force = torch.tensor(ee_sensor.force_adr, device=device)[:, None] + torch.arange(3, device=device)
+        self.gravity_dir_w = torch.tensor([0.0, 0.0, -1.0], device=device).expand(sim.num_envs, 3)
+
+    def find_joints(self, pattern: str) -> list[int]:
+        """Indices of the joints whose names fully match ``pattern``; an empty match is an error."""
+        ids = [i for i, n in enumerate(self.joint_names) if re.fullmatch(pattern, n)]
+        if not ids:
+            raise ConfigError(f"joint pattern '{pattern}' matches no joint of robot '{self.cfg.name}'; "
+                              f"joints: {', '.join(self.joint_names)}")
+        return ids
+
+    # Base ---------------------------------------------------------------------------------
+
+    @property
+    def root_pos_w(self) -> torch.Tensor:
+        """Base position, (num_envs, 3)."""
+        return self.sim.qpos[:, self.root_qpos_adr:self.root_qpos_adr + 3]
+
+    @property
+    def root_quat_w(self) -> torch.Tensor:
+        """Base orientation (w, x, y, z), (num_envs, 4)."""
+        return self.sim.qpos[:, self.root_qpos_adr + 3:self.root_qpos_adr + 7]
+
+    @property
+    def root_lin_vel_w(self) -> torch.Tensor:
+        """Base linear velocity in the world frame, (num_envs, 3) (MuJoCo free-joint convention)."""
+        return self.sim.qvel[:, self.root_dof_adr:self.root_dof_adr + 3]
+
+    @property
+    def root_ang_vel_b(self) -> torch.Tensor:
+        """Base angular velocity in the base frame, (num_envs, 3) (MuJoCo free-joint convention)."""
+        return self.sim.qvel[:, self.root_dof_adr + 3:self.root_dof_adr + 6]
+
+    @property
+    def root_lin_vel_b(self) -> torch.Tensor:
+        """Base linear velocity in the base frame, (num_envs, 3)."""
+        return quat_apply_inverse(self.root_quat_w, self.root_lin_vel_w)
+
+    @property
+    def projected_gravity_b(self) -> torch.Tensor:
+        """Unit gravity direction in the base frame, (num_envs, 3)."""
+        return quat_apply_inverse(self.root_quat_w, self.gravity_dir_w)
+
+    # Joints -------------------------------------------------------------------------------
+
+    @property
+    def joint_pos(self) -> torch.Tensor:
+        """Joint positions, (num_envs, num_joints)."""
+        return self.sim.qpos[:, self._qpos_idx]
+
+    @property
+    def joint_vel(self) -> torch.Tensor:
+        """Joint velocities, (num_envs, num_joints)."""
+        return self.sim.qvel[:, self._dof_idx]
+
+    @property
+    def joint_acc(self) -> torch.Tensor:
+        """Joint accelerations of the last physics step, (num_envs, num_joints)."""
+        return self.sim.qacc[:, self._dof_idx]
+
+    @property
+    def joint_torque(self) -> torch.Tensor:
+        """Actuator torques of the last physics step, (num_envs, num_actuated)."""
+        return self.sim.actuator_force[:, self.actuator_ids]
+
+    def write_joint_state(self, mask: torch.Tensor, pos: torch.Tensor, vel: torch.Tensor) -> None:
+        """Set joint positions and velocities (num_envs, num_joints) where ``mask`` (num_envs,) is set."""
+        m = mask[:, None]
+        self.sim.qpos[:, self._qpos_idx] = torch.where(m, pos, self.joint_pos)
+        self.sim.qvel[:, self._dof_idx] = torch.where(m, vel, self.joint_vel)
+
+    def write_root_state(self, mask: torch.Tensor, pos: torch.Tensor, quat: torch.Tensor,
+                         lin_vel_w: torch.Tensor, ang_vel_b: torch.Tensor) -> None:
+        """Set base pose and velocity where ``mask`` is set; shapes (num_envs, 3 / 4 / 3 / 3)."""
+        m = mask[:, None]
+        q, v = self.root_qpos_adr, self.root_dof_adr
+        self.sim.qpos[:, q:q + 3] = torch.where(m, pos, self.root_pos_w)
+        self.sim.qpos[:, q + 3:q + 7] = torch.where(m, quat, self.root_quat_w)
+        self.sim.qvel[:, v:v + 3] = torch.where(m, lin_vel_w, self.root_lin_vel_w)
+        self.sim.qvel[:, v + 3:v + 6] = torch.where(m, ang_vel_b, self.root_ang_vel_b)
+
+    # End-effectors ------------------------------------------------------------------------
+
+    @property
+    def ee_pos_w(self) -> torch.Tensor:
+        """End-effector site positions, (num_envs, num_ee, 3)."""
+        return self.sim.site_xpos[:, self._ee_sites]
+
+    @property
+    def ee_contact(self) -> torch.Tensor:
+        """Whether each end-effector touches anything but the robot, (num_envs, num_ee) bool."""
+        return self.sim.sensordata[:, self._ee_found] > 0
+
+    @property
+    def ee_contact_force(self) -> torch.Tensor:
+        """Net contact force on each end-effector (contact frame, normal first), (num_envs, num_ee, 3)."""
+        return self.sim.sensordata[:, self._ee_force]

@@ -1,0 +1,164 @@
+"""Scene composition: robot MJCF + terrain + contact sensors, compiled with MuJoCo's MjSpec."""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+
+import mujoco
+
+from contact_explicit.robots.robot_cfg import RobotCfg, load_robot_cfg
+from contact_explicit.utils.config import ConfigError
+
+
+@dataclass
+class TerrainCfg:
+    """Ground the robot stands on."""
+
+    type: str = "plane"
+    """Terrain kind; only ``plane`` is built in."""
+    friction: list[float] = field(default_factory=lambda: [1.0, 0.005, 0.0001])
+    """Sliding, torsional and rolling friction of the ground."""
+    size: float = 0.0
+    """Half-extent of the plane (m); 0 is infinite."""
+
+
+@dataclass
+class ContactSensorCfg:
+    """Contact sensors on robot bodies or geoms: one sensor per matching name.
+
+    Contacts with the robot itself are excluded by construction (robot geoms never collide with
+    each other), so a sensor reports contact with the world, objects and terrain.
+    """
+
+    bodies: str | None = None
+    """Regular expression over robot body names (whole-body contact)."""
+    geoms: str | None = None
+    """Regular expression over geom names (used when ``bodies`` is None)."""
+    force: bool = False
+    """Also record the net contact force (contact frame, normal first)."""
+
+
+@dataclass
+class SceneCfg:
+    """What goes into the compiled model besides physics options."""
+
+    robot: str = "go2"
+    """Robot name (``cfg/robots/<robot>.yaml``) or path to a robot YAML file."""
+    terrain: TerrainCfg = field(default_factory=TerrainCfg)
+    """The ground."""
+    contact_sensors: dict[str, ContactSensorCfg] = field(default_factory=dict)
+    """Extra named contact sensors (the end-effectors always get one, named ``end_effectors``)."""
+
+
+#: Name of the contact sensor group every scene gets for the robot's end-effectors.
+EE_SENSOR = "end_effectors"
+
+
+@dataclass
+class SensorGroup:
+    """Addresses of one named contact-sensor group in ``sensordata``."""
+
+    names: list[str]
+    """Matched body or geom names, one per sensor."""
+    found_adr: list[int]
+    """sensordata index of each sensor's contact count."""
+    force_adr: list[int] | None
+    """sensordata index of each sensor's force triple, if recorded."""
+
+
+@dataclass
+class Scene:
+    """A compiled scene and the names the framework needs to look up in it."""
+
+    model: mujoco.MjModel
+    robot: RobotCfg
+    sensors: dict[str, SensorGroup]
+
+
+def _add_contact_sensor(spec: mujoco.MjSpec, name: str, objtype, objname: str, force: bool) -> None:
+    found, forcebit = 1 << int(mujoco.mjtConDataField.mjCONDATA_FOUND), 1 << int(mujoco.mjtConDataField.mjCONDATA_FORCE)
+    reduce = 3 if force else 1  # netforce sums all matching contacts; mindist keeps one
+    spec.add_sensor(
+        name=name,
+        type=mujoco.mjtSensor.mjSENS_CONTACT,
+        objtype=objtype,
+        objname=objname,
+        intprm=[found | (forcebit if force else 0), reduce, 1],
+    )
+
+
+def _apply_actuator_gains(spec: mujoco.MjSpec, robot: RobotCfg) -> None:
+    """Write the robot config's PD gains into the MJCF's position actuators."""
+    for act in spec.actuators:
+        joint = act.target
+        group = next((g for g in robot.actuators if re.fullmatch(g.joints, joint)), None)
+        if group is None:
+            raise ConfigError(f"robot '{robot.name}': actuated joint '{joint}' matches no actuator group; "
+                              f"groups: {', '.join(g.joints for g in robot.actuators) or '(none)'}")
+        act.gainprm[0] = group.kp
+        act.biasprm[0], act.biasprm[1], act.biasprm[2] = 0.0, -group.kp, -group.kd
+        if group.effort_limit is not None:
+            act.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
+            act.forcerange = [-group.effort_limit, group.effort_limit]
+        if group.armature is not None:
+            spec.joint(joint).armature = group.armature
+
+
+def build_scene(cfg: SceneCfg) -> Scene:
+    """Compose robot, terrain and sensors into one MjModel (``MjSpec``) and index its sensors."""
+    robot = load_robot_cfg(cfg.robot)
+    try:
+        spec = mujoco.MjSpec.from_file(str(robot.mjcf_path))
+    except Exception as err:  # MuJoCo raises ValueError with the parser's message
+        raise ConfigError(f"robot '{robot.name}': MJCF '{robot.mjcf_path}' failed to load: {err}") from None
+
+    _apply_actuator_gains(spec, robot)
+
+    if cfg.terrain.type != "plane":
+        raise ConfigError(f"scene.terrain.type: unknown terrain '{cfg.terrain.type}'; valid: plane")
+    spec.worldbody.add_geom(
+        name="terrain",
+        type=mujoco.mjtGeom.mjGEOM_PLANE,
+        size=[cfg.terrain.size, cfg.terrain.size, 0.05],
+        friction=cfg.terrain.friction,
+        contype=1,
+        conaffinity=1,
+        rgba=[0.35, 0.4, 0.45, 1.0],
+    )
+    spec.worldbody.add_light(pos=[0, 0, 3], dir=[0, 0, -1], type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL)
+
+    groups: dict[str, tuple[list[str], bool]] = {}
+    geom_names = [g.name for g in spec.geoms if g.name]
+    for ee in robot.end_effectors:
+        if ee.geom not in geom_names:
+            raise ConfigError(f"robot '{robot.name}': end-effector '{ee.name}' names geom '{ee.geom}', "
+                              f"which the MJCF lacks")
+        _add_contact_sensor(spec, f"{EE_SENSOR}/{ee.name}", mujoco.mjtObj.mjOBJ_GEOM, ee.geom, force=True)
+    groups[EE_SENSOR] = ([ee.name for ee in robot.end_effectors], True)
+
+    body_names = [b.name for b in spec.bodies if b.name and b.name != "world"]
+    for group, sensor in cfg.contact_sensors.items():
+        pattern, pool, objtype = (
+            (sensor.bodies, body_names, mujoco.mjtObj.mjOBJ_BODY) if sensor.bodies is not None
+            else (sensor.geoms, geom_names, mujoco.mjtObj.mjOBJ_GEOM))
+        if pattern is None:
+            raise ConfigError(f"scene.contact_sensors.{group}: give 'bodies' or 'geoms'")
+        matched = [n for n in pool if re.fullmatch(pattern, n)]
+        if not matched:
+            raise ConfigError(f"scene.contact_sensors.{group}: pattern '{pattern}' matches no name; "
+                              f"valid: {', '.join(pool)}")
+        for name in matched:
+            _add_contact_sensor(spec, f"{group}/{name}", objtype, name, sensor.force)
+        groups[group] = (matched, sensor.force)
+
+    try:
+        model = spec.compile()
+    except Exception as err:
+        raise ConfigError(f"scene for robot '{robot.name}' failed to compile: {err}") from None
+
+    sensors = {}
+    for group, (names, force) in groups.items():
+        adr = [int(model.sensor_adr[model.sensor(f"{group}/{n}").id]) for n in names]
+        sensors[group] = SensorGroup(names, adr, [a + 1 for a in adr] if force else None)
+    return Scene(model=model, robot=robot, sensors=sensors)

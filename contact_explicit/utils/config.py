@@ -1,0 +1,267 @@
+"""Typed configuration: dataclasses filled from YAML with strict key and type checking.
+
+Every task's settings live in YAML under ``cfg/``. A YAML file may name a ``base:`` file
+whose contents it extends (deep merge; a key set to ``null`` in the child deletes nothing, it
+sets the value to None). Dotted CLI overrides (``env.sim.dt=0.004``) are applied to the raw
+mapping before validation, so a typo in an override is reported exactly like a typo in YAML.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import importlib
+import inspect
+import types
+import typing
+from pathlib import Path
+from typing import Any, Callable, get_args, get_origin, get_type_hints
+
+import yaml
+
+
+class ConfigError(ValueError):
+    """A configuration value, key or file that cannot be used, with what would be valid."""
+
+
+def _suggest(name: str, valid: typing.Iterable[str]) -> str:
+    valid = sorted(valid)
+    close = difflib.get_close_matches(name, valid, n=1)
+    hint = f" (did you mean '{close[0]}'?)" if close else ""
+    return f"{hint}; valid: {', '.join(valid) if valid else '(none)'}"
+
+
+# --------------------------------------------------------------------------------------
+# YAML files
+# --------------------------------------------------------------------------------------
+
+
+def deep_merge(base: dict, child: dict) -> dict:
+    """Return ``base`` updated recursively by ``child`` (neither is modified)."""
+    out = dict(base)
+    for key, value in child.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = deep_merge(out[key], value)
+        else:
+            out[key] = value
+    return out
+
+
+def load_yaml(path: str | Path) -> dict:
+    """Load a YAML mapping, resolving its ``base:`` chain relative to the file."""
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError(f"config file '{path}' does not exist")
+    try:
+        data = yaml.safe_load(path.read_text()) or {}
+    except yaml.YAMLError as err:
+        raise ConfigError(f"config file '{path}' is not valid YAML: {err}") from None
+    if not isinstance(data, dict):
+        raise ConfigError(f"config file '{path}' must hold a mapping, got {type(data).__name__}")
+    base = data.pop("base", None)
+    if base is not None:
+        data = deep_merge(load_yaml(path.parent / base), data)
+    return data
+
+
+def apply_overrides(data: dict, overrides: typing.Sequence[str]) -> dict:
+    """Apply ``a.b.c=value`` overrides (values parsed as YAML) to a nested mapping in place."""
+    for item in overrides:
+        if "=" not in item:
+            raise ConfigError(f"override '{item}' must have the form key.path=value")
+        key, raw = item.split("=", 1)
+        try:
+            value = yaml.safe_load(raw)
+        except yaml.YAMLError:
+            value = raw
+        node = data
+        parts = key.strip().split(".")
+        for i, part in enumerate(parts[:-1]):
+            child = node.get(part) if isinstance(node, dict) else None
+            if not isinstance(child, dict):
+                where = ".".join(parts[: i + 1])
+                valid = node.keys() if isinstance(node, dict) else []
+                raise ConfigError(f"unknown config key '{where}' in override '{item}'" + _suggest(part, valid))
+            node = child
+        # A new key is kept: validation against the schema reports it if it is unknown.
+        node[parts[-1]] = value
+    return data
+
+
+# --------------------------------------------------------------------------------------
+# Callables named in YAML
+# --------------------------------------------------------------------------------------
+
+#: Modules searched, in order, for a bare function or class name in a config.
+SEARCH_MODULES: list[str] = ["contact_explicit.mdp"]
+
+
+def resolve_callable(name: str | Callable, where: str) -> Callable:
+    """Turn ``"module.path:attr"`` or a bare name from :data:`SEARCH_MODULES` into the object."""
+    if callable(name):
+        return name
+    if not isinstance(name, str):
+        raise ConfigError(f"{where}: expected a function or class name, got {type(name).__name__} {name!r}")
+    if ":" in name:
+        module_name, attr = name.split(":", 1)
+        try:
+            module = importlib.import_module(module_name)
+        except ImportError as err:
+            raise ConfigError(f"{where}: cannot import module '{module_name}' for '{name}': {err}") from None
+        obj = module
+        for part in attr.split("."):
+            if not hasattr(obj, part):
+                raise ConfigError(f"{where}: '{module_name}' has no attribute '{attr}'")
+            obj = getattr(obj, part)
+        return obj
+    candidates: list[str] = []
+    for module_name in SEARCH_MODULES:
+        module = importlib.import_module(module_name)
+        if hasattr(module, name):
+            return getattr(module, name)
+        candidates += [n for n in dir(module) if not n.startswith("_")]
+    raise ConfigError(f"{where}: unknown term function or class '{name}'" + _suggest(name, candidates)
+                      + " (or give 'package.module:name')")
+
+
+def callable_name(obj: Any) -> str:
+    """Inverse of :func:`resolve_callable`: ``module:qualname``."""
+    return f"{obj.__module__}:{obj.__qualname__}"
+
+
+# --------------------------------------------------------------------------------------
+# Dataclasses from mappings
+# --------------------------------------------------------------------------------------
+
+
+def _type_name(tp: Any) -> str:
+    if isinstance(tp, type):
+        return tp.__name__
+    return str(tp).replace("typing.", "")
+
+
+def _convert(value: Any, tp: Any, where: str) -> Any:
+    origin = get_origin(tp)
+    if tp is Any:
+        return value
+    if origin in (typing.Union, types.UnionType):
+        args = get_args(tp)
+        if value is None and type(None) in args:
+            return None
+        errors = []
+        for arg in args:
+            if arg is type(None):
+                continue
+            try:
+                return _convert(value, arg, where)
+            except ConfigError as err:
+                errors.append(str(err))
+        raise ConfigError(f"{where}: expected {_type_name(tp)}, got {type(value).__name__} {value!r}")
+    if origin is typing.Literal:
+        if value not in get_args(tp):
+            raise ConfigError(f"{where}: invalid value {value!r}; valid: {', '.join(map(repr, get_args(tp)))}")
+        return value
+    if dataclasses.is_dataclass(tp):
+        if isinstance(value, tp):
+            return value
+        if not isinstance(value, dict):
+            raise ConfigError(f"{where}: expected a mapping for {tp.__name__}, got {type(value).__name__} {value!r}")
+        return from_dict(tp, value, where)
+    if origin in (list, tuple) or tp in (list, tuple):
+        if not isinstance(value, (list, tuple)):
+            raise ConfigError(f"{where}: expected a list, got {type(value).__name__} {value!r}")
+        args = get_args(tp)
+        if origin is tuple and args and args[-1] is not Ellipsis:
+            if len(args) != len(value):
+                raise ConfigError(f"{where}: expected {len(args)} values, got {len(value)}: {value!r}")
+            return tuple(_convert(v, a, f"{where}[{i}]") for i, (v, a) in enumerate(zip(value, args)))
+        item_tp = args[0] if args else Any
+        items = [_convert(v, item_tp, f"{where}[{i}]") for i, v in enumerate(value)]
+        return tuple(items) if origin is tuple else items
+    if origin is dict or tp is dict:
+        if not isinstance(value, dict):
+            raise ConfigError(f"{where}: expected a mapping, got {type(value).__name__} {value!r}")
+        args = get_args(tp)
+        val_tp = args[1] if args else Any
+        return {k: _convert(v, val_tp, f"{where}.{k}") for k, v in value.items()}
+    if origin is collections_abc_callable or tp is Callable:
+        return resolve_callable(value, where)
+    if tp is float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ConfigError(f"{where}: expected a number, got {type(value).__name__} {value!r}")
+        return float(value)
+    if tp is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ConfigError(f"{where}: expected an integer, got {type(value).__name__} {value!r}")
+        return value
+    if tp is bool:
+        if not isinstance(value, bool):
+            raise ConfigError(f"{where}: expected true or false, got {type(value).__name__} {value!r}")
+        return value
+    if tp is str:
+        if not isinstance(value, str):
+            raise ConfigError(f"{where}: expected a string, got {type(value).__name__} {value!r}")
+        return value
+    if isinstance(tp, type):
+        if not isinstance(value, tp):
+            raise ConfigError(f"{where}: expected {tp.__name__}, got {type(value).__name__} {value!r}")
+        return value
+    return value
+
+
+collections_abc_callable = typing.get_origin(typing.Callable[[], None])
+
+
+def from_dict(cls: type, data: dict, where: str = "cfg") -> Any:
+    """Build dataclass ``cls`` from ``data``; unknown keys and wrong types raise :class:`ConfigError`."""
+    if not isinstance(data, dict):
+        raise ConfigError(f"{where}: expected a mapping for {cls.__name__}, got {type(data).__name__} {data!r}")
+    hints = get_type_hints(cls)
+    fields = {f.name: f for f in dataclasses.fields(cls) if f.init}
+    for key in data:
+        if key not in fields:
+            raise ConfigError(f"unknown config key '{where}.{key}'" + _suggest(key, fields))
+    kwargs = {}
+    for name, field in fields.items():
+        if name in data:
+            kwargs[name] = _convert(data[name], hints[name], f"{where}.{name}")
+        elif field.default is dataclasses.MISSING and field.default_factory is dataclasses.MISSING:
+            raise ConfigError(f"{where}: missing required key '{name}' of {cls.__name__}")
+    try:
+        return cls(**kwargs)
+    except (ValueError, TypeError) as err:
+        if isinstance(err, ConfigError):
+            raise
+        raise ConfigError(f"{where}: {err}") from None
+
+
+def to_dict(obj: Any) -> Any:
+    """Plain-data form of a config (callables as ``module:qualname``), for saving with a run."""
+    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        return {f.name: to_dict(getattr(obj, f.name)) for f in dataclasses.fields(obj)}
+    if isinstance(obj, dict):
+        return {k: to_dict(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [to_dict(v) for v in obj]
+    if inspect.isfunction(obj) or inspect.isclass(obj):
+        return callable_name(obj)
+    return obj
+
+
+def check_params(func: Callable, params: dict, where: str, skip: int) -> None:
+    """Fail early when ``params`` names an argument ``func`` does not take, or omits one it needs.
+
+    ``skip`` is the number of leading positional arguments the manager supplies (env, mask...).
+    """
+    target = func.__init__ if inspect.isclass(func) else func
+    sig = inspect.signature(target)
+    args = list(sig.parameters.values())[skip + (1 if inspect.isclass(func) else 0):]
+    if any(p.kind is p.VAR_KEYWORD for p in args):
+        return
+    names = [p.name for p in args if p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY)]
+    for key in params:
+        if key not in names:
+            raise ConfigError(f"unknown parameter '{where}.params.{key}' of {func.__qualname__}" + _suggest(key, names))
+    for p in args:
+        if p.default is p.empty and p.name not in params and p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY):
+            raise ConfigError(f"{where}: missing parameter '{p.name}' of {func.__qualname__}")

@@ -1,0 +1,112 @@
+"""Train a task with rsl-rl PPO.
+
+    python train.py --task Quadruped-Velocity
+    python train.py --task Quadruped-Velocity --num_envs 8192 --max_iterations 500 env.sim.dt=0.004
+    python train.py --task Quadruped-Velocity --resume               # latest run of the task
+    python train.py --task Quadruped-Velocity --checkpoint logs/.../model_400.pt
+    python train.py --task list
+
+Trailing ``key.path=value`` arguments override any field of the task's YAML.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from datetime import datetime
+from pathlib import Path
+
+import yaml
+
+
+def parse_args(argv=None):
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--task", required=True, help="task name (or 'list')")
+    p.add_argument("--num_envs", type=int, default=None, help="parallel environments (default: the task's)")
+    p.add_argument("--max_iterations", type=int, default=None, help="learning iterations (default: the task's)")
+    p.add_argument("--device", default="auto", help="auto, cpu, cuda or cuda:N (default auto)")
+    p.add_argument("--seed", type=int, default=None, help="random seed (default: the task's)")
+    p.add_argument("--resume", action="store_true", help="continue the latest run of this task")
+    p.add_argument("--checkpoint", default=None, help="checkpoint to start from (implies --resume)")
+    p.add_argument("--log_root", default="logs", help="root folder of run logs (default logs)")
+    p.add_argument("--run_name", default="", help="suffix of the run folder name")
+    p.add_argument("overrides", nargs="*", help="config overrides key.path=value")
+    return p.parse_args(argv)
+
+
+def latest_checkpoint(task_dir: Path) -> Path:
+    """The newest ``model_*.pt`` of the newest run folder under ``task_dir``."""
+    runs = sorted((d for d in task_dir.glob("*") if d.is_dir() and any(d.glob("model_*.pt"))), key=lambda d: d.name)
+    if not runs:
+        raise SystemExit(f"error: --resume found no run with a checkpoint under '{task_dir}'")
+    ckpts = sorted(runs[-1].glob("model_*.pt"), key=lambda f: int(f.stem.split("_")[1]))
+    return ckpts[-1]
+
+
+def main(argv=None) -> int:
+    args = parse_args(argv)
+    from contact_explicit.tasks import list_tasks, load_task
+    from contact_explicit.utils.config import ConfigError, to_dict
+
+    if args.task == "list":
+        for name, desc in list_tasks().items():
+            print(f"{name:32s} {desc}")
+        return 0
+    try:
+        overrides = list(args.overrides)
+        if args.num_envs is not None:
+            overrides.append(f"env.num_envs={args.num_envs}")
+        if args.seed is not None:
+            overrides.append(f"seed={args.seed}")
+        if args.max_iterations is not None:
+            overrides.append(f"agent.max_iterations={args.max_iterations}")
+        task = load_task(args.task, overrides)
+        if task.env.num_envs < 1:
+            raise ConfigError(f"--num_envs must be >= 1, got {task.env.num_envs}")
+        return train(task, args)
+    except ConfigError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+
+
+def train(task, args) -> int:
+    import torch
+
+    from contact_explicit.rl.runner import Runner, make_env
+    from contact_explicit.utils.config import to_dict
+    from contact_explicit.rl.distributed import distributed_context
+
+    dist = distributed_context(args.device, task.seed)
+    torch.manual_seed(dist.seed)
+    task.env.log_interval = task.agent.num_steps_per_env
+    resume_from = Path(args.checkpoint) if args.checkpoint else None
+    task_dir = Path(args.log_root) / (task.agent.experiment_name or task.name)
+    if args.resume and resume_from is None:
+        resume_from = latest_checkpoint(task_dir)
+
+    env = make_env(task, device=dist.device, verbose=dist.is_main)
+    stamp = datetime.now().strftime("%Y-%m-%d_%H-%M-%S") + (f"_{args.run_name}" if args.run_name else "")
+    log_dir = task_dir / stamp if dist.is_main else None
+    task_dict = to_dict(task)
+    runner = Runner(env, task.agent, task.name, str(log_dir) if log_dir else None, dist.device, task_dict=task_dict)
+    if resume_from is not None:
+        runner.load(str(resume_from))
+        runner.current_learning_iteration += 1
+        print(f"resumed from {resume_from} at iteration {runner.current_learning_iteration}")
+    if log_dir is not None:
+        log_dir.mkdir(parents=True, exist_ok=True)
+        (log_dir / "task.yaml").write_text(yaml.safe_dump(task_dict, sort_keys=False))
+        print(f"logging to {log_dir}")
+    remaining = task.agent.max_iterations - (runner.current_learning_iteration if resume_from else 0)
+    runner.learn(num_learning_iterations=max(remaining, 0) if resume_from else task.agent.max_iterations,
+                 init_at_random_ep_len=task.agent.init_at_random_ep_len and resume_from is None)
+    overflow = env.sim.overflow_report()
+    if overflow:
+        print(f"warning: {overflow}", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    os.environ.setdefault("NCCL_NVLS_ENABLE", "0")
+    sys.exit(main())
