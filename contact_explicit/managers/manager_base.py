@@ -74,6 +74,14 @@ class ManagerBase:
             return term(self.env, *args)
         return term(self.env, *args, **self.cfgs[name].params)
 
+    def check_outputs(self, shape: tuple[int, ...]) -> None:
+        """Call every term once so a bad parameter or output shape fails at build, not mid-training."""
+        for name in self.terms:
+            value = self.call(name)
+            if not isinstance(value, torch.Tensor) or tuple(value.shape) != shape:
+                got = tuple(value.shape) if isinstance(value, torch.Tensor) else type(value).__name__
+                raise ValueError(f"term '{self.section}.{name}' must return a tensor of shape {shape}, got {got}")
+
     def reset_terms(self, env_mask: torch.Tensor) -> None:
         for term in self.terms.values():
             if isinstance(term, ManagerTerm):

@@ -20,6 +20,7 @@ class RewardManager(ManagerBase):
 
     def __init__(self, terms: dict[str, RewardTermCfg], env: "ManagerBasedRlEnv"):
         super().__init__(terms, env, section="env.rewards")
+        self.check_outputs((env.num_envs,))
         n = env.num_envs
         self.reward = torch.zeros(n, device=env.device)
         self.episode_sums = {name: torch.zeros(n, device=env.device) for name in self.terms}

@@ -20,6 +20,7 @@ class TerminationManager(ManagerBase):
 
     def __init__(self, terms: dict[str, TerminationTermCfg], env: "ManagerBasedRlEnv"):
         super().__init__(terms, env, section="env.terminations")
+        self.check_outputs((env.num_envs,))
         n = env.num_envs
         self.terminated = torch.zeros(n, dtype=torch.bool, device=env.device)
         self.time_outs = torch.zeros_like(self.terminated)

@@ -1,0 +1,192 @@
+"""Deterministic policy evaluation: task metrics averaged over a rollout.
+
+Two kinds of metrics come out of :func:`evaluate`:
+
+* Everything the environment logs in ``extras["log"]``. Episode statistics (keys starting with
+  ``Episode`` or ``Metrics/``: ``Episode_Reward/...``, ``Episode_Termination/...``,
+  ``Metrics/<command>/<metric>``) are means over the episodes that finished in a log window, so
+  they are averaged weighted by the number of episodes of each window; other keys (e.g.
+  ``Sim/overflow_worlds``, ``Curriculum/...``) are plain means over log events. New tasks'
+  metrics therefore show up without changes here.
+* Direct per-step measurements that do not wait for episodes to end: for every
+  :class:`~contact_explicit.mdp.commands.velocity.UniformVelocityCommand`, the planar velocity
+  error ``velocity_error_xy`` (m/s) and ``yaw_rate_error`` (rad/s); plus ``fall_rate`` (share of
+  finished episodes that ended by a failure, not a time-out) and ``episodes``.
+
+Usage::
+
+    policy = runner.get_inference_policy(device=env.device)
+    metrics = evaluate(env, policy, steps=1000)
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from typing import Any
+
+import torch
+from tensordict import TensorDict
+
+from contact_explicit.mdp.commands.velocity import UniformVelocityCommand
+
+__all__ = ["EPISODE_LOG_PREFIXES", "Evaluator", "evaluate"]
+
+#: ``extras["log"]`` keys with these prefixes are per-episode means (weighted by episode count).
+EPISODE_LOG_PREFIXES: tuple[str, ...] = ("Episode", "Metrics/")
+
+Policy = Callable[[TensorDict], torch.Tensor]
+
+
+class Evaluator:
+    """Steps ``env`` with ``policy`` and accumulates metrics on the env's device.
+
+    Args:
+        env: a :class:`~contact_explicit.envs.manager_based_rl_env.ManagerBasedRlEnv` (or any
+            env with the same attributes).
+        policy: maps observations to actions deterministically and has ``reset(dones)``
+            (an rsl-rl inference policy).
+        warmup_steps: direct per-step measurements start after this many steps (lets the
+            recurrent state and the initial transient settle).
+        min_episode_steps: steps right after a reset (``episode_length_buf`` below this) are left
+            out of the direct measurements: the robot is still landing from its reset pose.
+
+    Sets ``env.cfg.log_interval = 1`` so every step's episode statistics can be weighted by that
+    step's number of finished episodes; :meth:`close` restores it. Call :meth:`start` (resets env
+    and policy), then :meth:`step` repeatedly; :meth:`result` may be called at any time.
+    """
+
+    def __init__(self, env: Any, policy: Policy, warmup_steps: int = 50, min_episode_steps: int = 25):
+        if warmup_steps < 0:
+            raise ValueError(f"warmup_steps must be >= 0, got {warmup_steps}")
+        self.env = env
+        self.policy = policy
+        self.warmup_steps = int(warmup_steps)
+        self.min_episode_steps = int(min_episode_steps)
+        self.steps_done = 0
+        self._saved_log_interval = env.cfg.log_interval
+        device = env.device
+        zero = lambda: torch.zeros((), dtype=torch.float64, device=device)  # noqa: E731
+
+        self.velocity_terms: dict[str, UniformVelocityCommand] = {
+            name: term for name, term in env.command_manager.terms.items() if isinstance(term, UniformVelocityCommand)
+        }
+        # Per velocity term: summed xy error, summed yaw error; one shared count of valid samples.
+        self._vel_sums = {name: (zero(), zero()) for name in self.velocity_terms}
+        self._vel_count = zero()
+        self._episodes = zero()
+        self._falls = zero()
+        # extras["log"] accumulators: episode keys -> (sum of value * episodes, episodes);
+        # other keys -> (sum of values, number of log events).
+        self._log_sums: dict[str, tuple[torch.Tensor, torch.Tensor]] = {}
+        self._obs: TensorDict | None = None
+
+    # ------------------------------------------------------------------------------------
+
+    def start(self) -> None:
+        """Reset the environment and the policy's recurrent state; zero the accumulators' step count."""
+        self.env.cfg.log_interval = 1
+        self._obs = self.env.reset()
+        self.policy.reset()  # type: ignore[attr-defined]  # dones=None: drop the hidden state
+        self.steps_done = 0
+
+    @torch.inference_mode()
+    def step(self) -> None:
+        """One deterministic policy step of every environment, accumulated into the metrics."""
+        if self._obs is None:
+            self.start()
+        env = self.env
+        actions = self.policy(self._obs)
+        # The command the policy acted on: the env may resample it inside step(), and the
+        # commands' own metrics also compare the pre-resampling command with the new velocity.
+        commands = {name: term.command.clone() for name, term in self.velocity_terms.items()}
+        obs, _, dones, extras = env.step(actions)
+        self.policy.reset(dones)  # type: ignore[attr-defined]
+        self._obs = obs
+        self.steps_done += 1
+
+        done = dones > 0
+        n_done = done.sum().to(torch.float64)
+        self._episodes += n_done
+        # time_outs already excludes failures in the same step; a done env that did not time out fell.
+        self._falls += (done & env.termination_manager.terminated & ~extras["time_outs"].bool()).sum()
+
+        if self.steps_done > self.warmup_steps and self.velocity_terms:
+            # Reset envs have episode_length_buf 0 here, so they drop out too.
+            valid = (env.episode_length_buf >= self.min_episode_steps).to(torch.float64)
+            self._vel_count += valid.sum()
+            robot = env.robot
+            v_xy, w_z = robot.root_lin_vel_b[:, :2], robot.root_ang_vel_b[:, 2]
+            for name, cmd in commands.items():
+                xy_sum, yaw_sum = self._vel_sums[name]
+                xy_sum += ((cmd[:, :2] - v_xy).norm(dim=1).to(torch.float64) * valid).sum()
+                yaw_sum += ((cmd[:, 2] - w_z).abs().to(torch.float64) * valid).sum()
+
+        for key, value in (extras.get("log") or {}).items():
+            value = torch.as_tensor(value, device=env.device).to(torch.float64).mean()
+            weighted = key.startswith(EPISODE_LOG_PREFIXES)
+            acc = self._log_sums.get(key)
+            if acc is None:
+                acc = self._log_sums[key] = (torch.zeros_like(value), torch.zeros_like(value))
+            acc[0].add_(value * n_done if weighted else value)
+            acc[1].add_(n_done if weighted else 1.0)
+
+    def result(self) -> dict[str, float]:
+        """Metrics so far (NaN where nothing was measured yet, e.g. no finished episode)."""
+
+        def ratio(num: torch.Tensor, den: torch.Tensor) -> float:
+            d = float(den)
+            return float(num) / d if d > 0 else math.nan
+
+        out: dict[str, float] = {}
+        single = len(self.velocity_terms) == 1
+        for name, (xy_sum, yaw_sum) in self._vel_sums.items():
+            suffix = "" if single else f"/{name}"
+            out[f"velocity_error_xy{suffix}"] = ratio(xy_sum, self._vel_count)
+            out[f"yaw_rate_error{suffix}"] = ratio(yaw_sum, self._vel_count)
+        out["fall_rate"] = ratio(self._falls, self._episodes)
+        out["episodes"] = float(self._episodes)
+        for key in sorted(self._log_sums):
+            total, weight = self._log_sums[key]
+            out[key] = ratio(total, weight)
+        return out
+
+    def close(self) -> None:
+        """Restore the env's log interval."""
+        self.env.cfg.log_interval = self._saved_log_interval
+
+
+def evaluate(
+    env: Any,
+    policy: Policy,
+    steps: int,
+    warmup_steps: int = 50,
+    callback: Callable[[int, Evaluator], None] | None = None,
+) -> dict[str, float]:
+    """Run ``policy`` deterministically on ``env`` for ``steps`` steps and return averaged metrics.
+
+    The environment and the policy's recurrent state are reset first.
+
+    Args:
+        env: the environment (every env is used; no per-env Python loop).
+        policy: an rsl-rl inference policy (``policy(obs) -> actions``, ``policy.reset(dones)``).
+        steps: number of environment steps.
+        warmup_steps: steps before the direct per-step measurements start.
+        callback: called as ``callback(step, evaluator)`` after every step (``step`` counts from
+            1), e.g. to record video or print progress with ``evaluator.result()``.
+
+    Returns:
+        Metric name -> value; see the module docstring for the keys.
+    """
+    if steps < 1:
+        raise ValueError(f"steps must be >= 1, got {steps}")
+    evaluator = Evaluator(env, policy, warmup_steps=warmup_steps)
+    try:
+        evaluator.start()
+        for i in range(1, steps + 1):
+            evaluator.step()
+            if callback is not None:
+                callback(i, evaluator)
+        return evaluator.result()
+    finally:
+        evaluator.close()

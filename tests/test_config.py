@@ -1,0 +1,74 @@
+"""Configuration loading: every bad input names the bad value and the valid choices."""
+
+from __future__ import annotations
+
+import pytest
+
+from contact_explicit.tasks import list_tasks, load_task
+from contact_explicit.utils.config import ConfigError, apply_overrides, load_yaml
+
+
+def test_tasks_are_registered():
+    tasks = list_tasks()
+    assert "Quadruped-Velocity" in tasks and "Quadruped-Velocity-Forward" in tasks
+
+
+def test_variant_inherits_and_changes_only_its_commands():
+    base, fwd = load_task("Quadruped-Velocity"), load_task("Quadruped-Velocity-Forward")
+    assert fwd.env.commands["base_velocity"].params["lin_vel_x"] == [-0.65, 0.65]
+    assert fwd.env.commands["base_velocity"].params["lin_vel_y"] == [0.0, 0.0]
+    assert fwd.env.rewards.keys() == base.env.rewards.keys()
+
+
+def test_unknown_task():
+    with pytest.raises(ConfigError, match=r"unknown task 'Quadruped-Velocty'.*did you mean 'Quadruped-Velocity'.*valid:"):
+        load_task("Quadruped-Velocty")
+
+
+def test_unknown_config_key_in_override():
+    with pytest.raises(ConfigError, match=r"unknown config key 'task.env.sim.dtt'.*did you mean 'dt'"):
+        load_task("Quadruped-Velocity", ["env.sim.dtt=0.01"])
+
+
+def test_override_through_a_missing_section():
+    with pytest.raises(ConfigError, match=r"unknown config key 'env.simm' in override"):
+        load_task("Quadruped-Velocity", ["env.simm.dt=0.01"])
+
+
+def test_wrong_type():
+    with pytest.raises(ConfigError, match=r"task.env.num_envs: expected an integer, got str 'many'"):
+        load_task("Quadruped-Velocity", ["env.num_envs=many"])
+    with pytest.raises(ConfigError, match=r"task.env.sim.dt: expected a number, got bool True"):
+        load_task("Quadruped-Velocity", ["env.sim.dt=true"])
+
+
+def test_unknown_term_function():
+    with pytest.raises(ConfigError, match=r"unknown term function or class 'lin_vel_z_l3'.*did you mean 'lin_vel_z_l2'"):
+        load_task("Quadruped-Velocity", ["env.rewards.lin_vel_z.func=lin_vel_z_l3"])
+
+
+def test_literal_choice():
+    with pytest.raises(ConfigError, match=r"invalid value 'sometimes'; valid: 'startup', 'reset', 'interval'"):
+        load_task("Quadruped-Velocity", ["env.events.push.mode=sometimes"])
+
+
+def test_overrides_parse_yaml_values():
+    data = apply_overrides({"a": {"b": 1}}, ["a.b=[1, 2]", "a.c=0.5"])
+    assert data == {"a": {"b": [1, 2], "c": 0.5}}
+    with pytest.raises(ConfigError, match="must have the form key.path=value"):
+        apply_overrides({}, ["a.b"])
+
+
+def test_base_chain(tmp_path):
+    (tmp_path / "a.yaml").write_text("x: {y: 1, z: 2}\n")
+    (tmp_path / "b.yaml").write_text("base: a.yaml\nx: {z: 3}\n")
+    assert load_yaml(tmp_path / "b.yaml") == {"x": {"y": 1, "z": 3}}
+    with pytest.raises(ConfigError, match="does not exist"):
+        load_yaml(tmp_path / "missing.yaml")
+
+
+def test_unknown_robot():
+    with pytest.raises(ConfigError, match=r"unknown robot 'go3'; valid: .*go2"):
+        from contact_explicit.robots.robot_cfg import load_robot_cfg
+
+        load_robot_cfg("go3")

@@ -1,0 +1,94 @@
+"""The manager-based env: VecEnv contract, shapes, auto-reset, events and end-effector contacts."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import pytest
+import torch
+
+from contact_explicit.rl.runner import make_env
+from contact_explicit.utils.config import ConfigError
+from tests.conftest import small_task
+
+
+def test_observation_and_action_shapes(velocity_env):
+    env = velocity_env
+    obs = env.get_observations()
+    assert set(obs.keys()) == {"policy", "critic"}
+    # policy: lin vel 3, ang vel 3, gravity 3, command 3, joint pos 12, joint vel 12, action 12
+    assert obs["policy"].shape == (4, 48) and obs["policy"].dtype == torch.float32
+    assert obs["critic"].shape == (4, 48 + 1 + 4 + 4)
+    assert env.num_actions == 12
+    assert isinstance(env.observation_space, gym.spaces.Dict)
+    assert env.observation_space["policy"].shape == (48,)
+    assert env.action_space.shape == (12,)
+    obs, rew, dones, extras = env.step(torch.zeros(4, 12))
+    assert rew.shape == (4,) and dones.shape == (4,) and extras["time_outs"].shape == (4,)
+    assert torch.isfinite(obs["policy"]).all() and torch.isfinite(rew).all()
+
+
+def test_robot_stands_and_feet_touch_the_ground(velocity_env):
+    env = velocity_env
+    env.reset()
+    for _ in range(25):
+        env.step(torch.zeros(4, 12))
+    assert (env.robot.root_pos_w[:, 2] > 0.2).all()
+    assert env.robot.ee_contact.all()
+    feet_z = env.robot.ee_pos_w[..., 2]
+    assert torch.allclose(feet_z, torch.full_like(feet_z, 0.022), atol=0.01)
+
+
+def test_failed_env_is_reset_and_others_continue(velocity_env):
+    env = velocity_env
+    env.reset()
+    for _ in range(3):
+        env.step(torch.zeros(4, 12))
+    # Turn env 2 upside down: bad_orientation must end it and the env must reset it at once.
+    env.robot.sim.qpos[2, 3:7] = torch.tensor([0.0, 1.0, 0.0, 0.0])
+    lengths = env.episode_length_buf.clone()
+    obs, rew, dones, extras = env.step(torch.zeros(4, 12))
+    assert dones.tolist() == [0.0, 0.0, 1.0, 0.0]
+    assert not extras["time_outs"].any()
+    assert env.episode_length_buf[2] == 0
+    assert (env.episode_length_buf[[0, 1, 3]] == lengths[[0, 1, 3]] + 1).all()
+    assert env.robot.projected_gravity_b[2, 2] < -0.9  # upright again after the reset
+
+
+def test_time_out_is_a_truncation(velocity_env):
+    env = velocity_env
+    env.reset()
+    env.episode_length_buf[:] = env.max_episode_length - 1
+    env.episode_length_buf[0] = 0
+    _, _, dones, extras = env.step(torch.zeros(4, 12))
+    assert dones.tolist() == [0.0, 1.0, 1.0, 1.0]
+    assert extras["time_outs"].tolist() == [False, True, True, True]
+
+
+def test_startup_randomisation_gives_each_world_its_own_friction(velocity_env):
+    env = velocity_env
+    mu = env.sim.model_fields["geom_friction"][:, env.robot.ee_geom_ids, 0]
+    assert ((mu >= 0.4) & (mu <= 1.25)).all()
+    assert mu.std() > 0.0
+
+
+def test_episode_statistics_are_logged_each_window(velocity_env):
+    env = velocity_env
+    logs = {}
+    for _ in range(env.cfg.log_interval):
+        _, _, _, extras = env.step(torch.zeros(4, 12))
+        logs.update(extras["log"])
+    assert "Episode_Reward/track_lin_vel_xy" in logs and "Sim/overflow_worlds" in logs
+    assert "Metrics/base_velocity/error_vel_xy" in logs
+
+
+def test_missing_policy_group_and_bad_sizes():
+    with pytest.raises(ConfigError, match="observations.critic: expected a mapping for ObservationGroupCfg, got NoneType"):
+        small_task(overrides=("env.observations.critic=null",))
+    task = small_task()
+    del task.env.observations["critic"]
+    with pytest.raises(ConfigError, match="must define group 'critic'; defined: policy"):
+        make_env(task, device="cpu", verbose=False)
+    with pytest.raises(ConfigError, match="num_envs must be an integer >= 1, got 0"):
+        make_env(small_task(num_envs=0), device="cpu", verbose=False)
+    with pytest.raises(ConfigError, match="unknown contact sensor group 'lgs'; valid: end_effectors, base, legs"):
+        make_env(small_task(overrides=("env.rewards.leg_contacts.params.sensor=lgs",)), device="cpu", verbose=False)

@@ -1,0 +1,98 @@
+"""The simulation backend against plain MuJoCo on the same compiled model."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+import torch
+
+from contact_explicit.sim import SceneCfg, SimCfg, Simulation, build_scene
+from contact_explicit.sim.scene import ContactSensorCfg
+from contact_explicit.utils.config import ConfigError
+
+
+@pytest.fixture(scope="module")
+def scene():
+    return build_scene(SceneCfg(robot="go2", contact_sensors={"base": ContactSensorCfg(bodies="base")}))
+
+
+def _initial_qpos(mjm, num_worlds):
+    """Standing pose at slightly different heights per world."""
+    q = np.tile(mjm.qpos0, (num_worlds, 1))
+    q[:, 2] = 0.33 + 0.02 * np.arange(num_worlds)
+    q[:, 7:] = np.array([0.1, 0.8, -1.5, -0.1, 0.8, -1.5, 0.1, 1.0, -1.5, -0.1, 1.0, -1.5])
+    return q
+
+
+def test_physics_matches_plain_mujoco(scene):
+    mjm = scene.model
+    n, env_steps = 3, 10
+    sim = Simulation(mjm, SimCfg(decimation=4), num_envs=n, device="cpu")
+    q0 = _initial_qpos(mjm, n)
+    ctrl = q0[:, 7:] + 0.2 * np.random.default_rng(0).uniform(-1, 1, (n, mjm.nu))
+    sim.qpos[:] = torch.tensor(q0, dtype=torch.float32)
+    sim.ctrl_target[:] = torch.tensor(ctrl, dtype=torch.float32)
+    sim.forward()
+    for _ in range(env_steps):
+        sim.step()
+    for w in range(n):
+        d = mujoco.MjData(mjm)
+        d.qpos[:] = q0[w].astype(np.float32)
+        d.ctrl[:] = ctrl[w].astype(np.float32)
+        for _ in range(env_steps * 4):
+            mujoco.mj_step(mjm, d)
+        err = np.abs(sim.qpos[w].numpy() - d.qpos).max()
+        assert err < 2e-3, f"world {w}: qpos differs from MuJoCo by {err}"
+        # the robot actually moved: the comparison is not between two resting states
+        assert np.abs(d.qpos - q0[w]).max() > 0.01
+
+
+def test_masked_reset_leaves_other_worlds_untouched(scene):
+    sim = Simulation(scene.model, SimCfg(), num_envs=4, device="cpu")
+    sim.qpos[:] = torch.tensor(_initial_qpos(scene.model, 4), dtype=torch.float32)
+    sim.ctrl_target[:] = sim.qpos[:, 7:]
+    for _ in range(3):
+        sim.step()
+    before = sim.qpos.clone()
+    sim.reset_mask[:] = torch.tensor([False, True, False, True])
+    sim.reset()
+    qpos0 = torch.tensor(scene.model.qpos0, dtype=torch.float32)
+    assert torch.equal(sim.qpos[[0, 2]], before[[0, 2]])
+    assert torch.allclose(sim.qpos[[1, 3]], qpos0.expand(2, -1))
+    assert torch.all(sim.qvel[[1, 3]] == 0)
+
+
+def test_contact_sensor_reports_base_on_floor(scene):
+    sim = Simulation(scene.model, SimCfg(), num_envs=2, device="cpu")
+    q = _initial_qpos(scene.model, 2)
+    q[1, 2] = 0.05  # world 1: upside down, the trunk resting on the ground
+    q[1, 3:7] = [0.0, 1.0, 0.0, 0.0]
+    sim.qpos[:] = torch.tensor(q, dtype=torch.float32)
+    sim.ctrl_target[:] = sim.qpos[:, 7:]
+    sim.step()
+    found = sim.sensordata[:, scene.sensors["base"].found_adr[0]]
+    assert found[0] == 0 and found[1] > 0
+
+
+def test_overflow_is_reported_with_the_config_key(scene):
+    sim = Simulation(scene.model, SimCfg(njmax=4), num_envs=2, device="cpu")
+    sim.qpos[:] = torch.tensor(_initial_qpos(scene.model, 2), dtype=torch.float32)
+    sim.qpos[:, 2] = 0.28
+    sim.step()
+    report = sim.overflow_report()
+    assert report is not None and "sim.njmax" in report
+
+
+def test_num_envs_must_be_positive(scene):
+    with pytest.raises(ConfigError, match="num_envs must be an integer >= 1, got 0"):
+        Simulation(scene.model, SimCfg(), num_envs=0, device="cpu")
+
+
+def test_mjcf_that_fails_to_compile_is_reported(tmp_path):
+    bad = tmp_path / "bad.xml"
+    bad.write_text("<mujoco><worldbody><body name='base'><geom type='box'/></body></worldbody></mujoco>")
+    cfg = tmp_path / "bad.yaml"
+    cfg.write_text(f"name: bad\nmjcf: {bad}\nbase_body: base\ninit_pos: [0, 0, 1]\n")
+    with pytest.raises(ConfigError, match="failed to (load|compile)"):
+        build_scene(SceneCfg(robot=str(cfg)))
