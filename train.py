@@ -19,6 +19,9 @@ from pathlib import Path
 
 import yaml
 
+#: Environments used when training on the CPU without an explicit --num_envs.
+CPU_NUM_ENVS = 64
+
 
 def parse_args(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -46,8 +49,9 @@ def latest_checkpoint(task_dir: Path) -> Path:
 
 def main(argv=None) -> int:
     args = parse_args(argv)
+    from contact_explicit.sim.simulation import resolve_device
     from contact_explicit.tasks import list_tasks, load_task
-    from contact_explicit.utils.config import ConfigError, to_dict
+    from contact_explicit.utils.config import ConfigError
 
     if args.task == "list":
         for name, desc in list_tasks().items():
@@ -57,6 +61,11 @@ def main(argv=None) -> int:
         overrides = list(args.overrides)
         if args.num_envs is not None:
             overrides.append(f"env.num_envs={args.num_envs}")
+        elif resolve_device(args.device) == "cpu":
+            # Thousands of worlds are for the GPU; on warp's CPU device a small batch keeps
+            # iterations to seconds so the default run shows progress.
+            overrides.append(f"env.num_envs={CPU_NUM_ENVS}")
+            print(f"note: no GPU, training {CPU_NUM_ENVS} envs on the CPU (--num_envs to change)")
         if args.seed is not None:
             overrides.append(f"seed={args.seed}")
         if args.max_iterations is not None:
