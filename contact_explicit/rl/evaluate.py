@@ -54,6 +54,10 @@ class Evaluator:
     Sets ``env.cfg.log_interval = 1`` so every step's episode statistics can be weighted by that
     step's number of finished episodes; :meth:`close` restores it. Call :meth:`start` (resets env
     and policy), then :meth:`step` repeatedly; :meth:`result` may be called at any time.
+
+    Steps run under ``torch.inference_mode`` (as rsl-rl's rollouts do). Env buffers that are
+    reassigned during a step (e.g. a command's ``time_left``) become inference tensors, so step
+    the env under inference mode afterwards too.
     """
 
     def __init__(self, env: Any, policy: Policy, warmup_steps: int = 50, min_episode_steps: int = 25):

@@ -1,0 +1,91 @@
+"""Training smoke run, checkpoints (atomic, resumable, checked on load), entropy schedule."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+import torch
+
+import train
+from contact_explicit.rl.runner import Runner, check_checkpoint, make_env
+from contact_explicit.utils.config import ConfigError
+from tests.conftest import small_task
+
+SMALL = ["--num_envs", "4", "--device", "cpu", "agent.num_steps_per_env=4", "agent.algorithm.num_mini_batches=2",
+         "agent.save_interval=1", "agent.algorithm.entropy_decay_updates=4"]
+
+
+@pytest.fixture(scope="module")
+def trained_run(tmp_path_factory):
+    root = tmp_path_factory.mktemp("logs")
+    assert train.main(["--task", "Quadruped-Velocity", "--max_iterations", "2", "--log_root", str(root), *SMALL]) == 0
+    (run,) = (root / "Quadruped-Velocity").iterdir()
+    return root, run
+
+
+def test_smoke_run_writes_checkpoints_config_and_logs(trained_run):
+    _, run = trained_run
+    names = {p.name for p in run.iterdir()}
+    assert {"model_0.pt", "model_1.pt", "task.yaml"} <= names
+    assert any(n.startswith("events.out.tfevents") for n in names)
+    assert not any(".tmp" in n for n in names)  # atomic writes leave no partial files
+    ckpt = torch.load(run / "model_1.pt", weights_only=False)
+    assert ckpt["infos"]["task"] == "Quadruped-Velocity"
+    assert ckpt["infos"]["obs_dims"] == {"policy": 48, "critic": 57}
+    assert ckpt["num_updates"] == 2  # entropy schedule position travels with the checkpoint
+    assert "agent" in (run / "task.yaml").read_text()
+
+
+def test_resume_continues_iterations_and_entropy_schedule(trained_run, capsys):
+    root, _ = trained_run
+    assert train.main(["--task", "Quadruped-Velocity", "--max_iterations", "4", "--log_root", str(root),
+                       "--resume", *SMALL]) == 0
+    out = capsys.readouterr().out
+    assert "resumed from" in out and "model_1.pt" in out
+    newest = sorted((root / "Quadruped-Velocity").iterdir())[-1]
+    ckpt = torch.load(newest / "model_3.pt", weights_only=False)
+    assert ckpt["iter"] == 3 and ckpt["num_updates"] == 4
+
+
+def test_entropy_coefficient_decays_linearly():
+    task = small_task(overrides=("agent.algorithm.entropy_coef=0.01", "agent.algorithm.entropy_coef_final=0.002",
+                                 "agent.algorithm.entropy_decay_updates=4"))
+    runner = Runner(make_env(task, device="cpu", verbose=False), task.agent, task.name, None, "cpu")
+    alg = runner.alg
+    assert [round(alg.entropy_coef_at(u), 6) for u in (0, 2, 4, 10)] == [0.01, 0.006, 0.002, 0.002]
+
+
+def test_checkpoint_errors(trained_run, tmp_path):
+    _, run = trained_run
+    with pytest.raises(ConfigError, match="checkpoint '.*nope.pt' does not exist"):
+        check_checkpoint(tmp_path / "nope.pt", "Quadruped-Velocity", None)
+    other = make_env(small_task("Quadruped-Velocity-Forward"), device="cpu", verbose=False)
+    with pytest.raises(ConfigError, match="trained for task 'Quadruped-Velocity', not 'Quadruped-Velocity-Forward'"):
+        check_checkpoint(run / "model_1.pt", "Quadruped-Velocity-Forward", other)
+    bigger = make_env(small_task(overrides=("env.observations.policy.terms.height={func: base_height}",)),
+                      device="cpu", verbose=False)
+    with pytest.raises(ConfigError, match=r"has obs_dims=\{'policy': 48, 'critic': 57\} but task 'Quadruped-Velocity' "
+                                          r"has \{'policy': 49, 'critic': 57\}"):
+        check_checkpoint(run / "model_1.pt", "Quadruped-Velocity", bigger)
+    garbage = tmp_path / "garbage.pt"
+    garbage.write_text("not a checkpoint")
+    with pytest.raises(ConfigError, match="cannot be read"):
+        check_checkpoint(garbage, "Quadruped-Velocity", bigger)
+
+
+def test_cli_errors_exit_with_a_message(capsys):
+    assert train.main(["--task", "Quadruped-Velocty", "--device", "cpu"]) == 2
+    assert "unknown task 'Quadruped-Velocty'" in capsys.readouterr().err
+    assert train.main(["--task", "Quadruped-Velocity", "--num_envs", "0", "--device", "cpu"]) == 2
+    assert "num_envs must be >= 1, got 0" in capsys.readouterr().err
+    assert train.main(["--task", "Quadruped-Velocity", "--device", "tpu"]) == 2
+    assert "unknown device 'tpu'" in capsys.readouterr().err
+    assert train.main(["--task", "Quadruped-Velocity", "--device", "cpu", "--checkpoint", "/no/such.pt",
+                       "--num_envs", "2"]) == 2
+    assert "checkpoint '/no/such.pt' does not exist" in capsys.readouterr().err
+
+
+def test_task_list(capsys):
+    assert train.main(["--task", "list"]) == 0
+    assert "Quadruped-Velocity-Forward" in capsys.readouterr().out
