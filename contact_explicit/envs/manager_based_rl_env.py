@@ -50,8 +50,11 @@ class EpisodeLog:
     def flush(self) -> dict[str, torch.Tensor]:
         n = self.count.clamp(min=1)
         out = {k: s / n for k, s in self.sums.items()}
-        self.sums = {}
-        self.count = torch.zeros((), device=self.device)
+        # Zeroed in place: buffers created under torch.inference_mode (rollouts) must not be
+        # replaced by tensors that later in-place updates outside it cannot touch.
+        for s in self.sums.values():
+            s.zero_()
+        self.count.zero_()
         return out
 
 

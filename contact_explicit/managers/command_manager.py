@@ -48,12 +48,12 @@ class CommandTerm(ManagerTerm):
     def _draw_time(self, env_mask: torch.Tensor) -> None:
         lo, hi = self.cfg.resampling_time_range
         new = torch.rand(self.num_envs, device=self.device) * (hi - lo) + lo
-        self.time_left = torch.where(env_mask, new, self.time_left)
+        self.time_left.copy_(torch.where(env_mask, new, self.time_left))
 
     def compute(self, dt: float) -> None:
         self._update_metrics()
         self._steps += 1
-        self.time_left -= dt
+        self.time_left.sub_(dt)
         expired = self.time_left <= 0.0
         self._draw_time(expired)
         self._resample(expired)
