@@ -63,21 +63,14 @@ def push_by_setting_velocity(env: "ManagerBasedRlEnv", env_mask: torch.Tensor,
                            robot.root_lin_vel_w + dv[:, :3], robot.root_ang_vel_b + dv[:, 3:])
 
 
-def _geom_ids(env, pattern: str) -> list[int]:
+def _matching_ids(env, kind: str, pattern: str) -> list[int]:
+    """Ids of the model's geoms or bodies (``kind``) whose names fully match ``pattern``."""
     mjm = env.sim.mj_model
-    names = [mjm.geom(i).name for i in range(mjm.ngeom)]
+    count, lookup = (mjm.ngeom, mjm.geom) if kind == "geom" else (mjm.nbody, mjm.body)
+    names = [lookup(i).name for i in range(count)]
     ids = [i for i, n in enumerate(names) if n and re.fullmatch(pattern, n)]
     if not ids:
-        raise ConfigError(f"geom pattern '{pattern}' matches no geom; geoms: {', '.join(n for n in names if n)}")
-    return ids
-
-
-def _body_ids(env, pattern: str) -> list[int]:
-    mjm = env.sim.mj_model
-    names = [mjm.body(i).name for i in range(mjm.nbody)]
-    ids = [i for i, n in enumerate(names) if n and re.fullmatch(pattern, n)]
-    if not ids:
-        raise ConfigError(f"body pattern '{pattern}' matches no body; bodies: {', '.join(names)}")
+        raise ConfigError(f"{kind} pattern '{pattern}' matches no {kind}; {kind}s: {', '.join(n for n in names if n)}")
     return ids
 
 
@@ -92,7 +85,7 @@ def randomize_friction(env: "ManagerBasedRlEnv", env_mask: torch.Tensor, frictio
                        geoms: str = ".*") -> None:
     """Sliding friction of the matching geoms ~ U(friction_range), one draw per env and geom."""
     field, _ = _field(env, "geom_friction")
-    ids = _geom_ids(env, geoms)
+    ids = _matching_ids(env, "geom", geoms)
     new = torch.rand(env.num_envs, len(ids), device=env.device) * (friction_range[1] - friction_range[0]) + friction_range[0]
     field[:, ids, 0] = torch.where(env_mask[:, None], new, field[:, ids, 0])
 
@@ -104,7 +97,7 @@ def randomize_body_mass(env: "ManagerBasedRlEnv", env_mask: torch.Tensor, bodies
 
     Refreshes mass-derived constants (eager ``set_const``): use it as a ``startup`` event.
     """
-    ids = _body_ids(env, bodies)
+    ids = _matching_ids(env, "body", bodies)
     mass, mass0 = _field(env, "body_mass")
     ipos, ipos0 = _field(env, "body_ipos")
     inertia, inertia0 = _field(env, "body_inertia")

@@ -1,0 +1,58 @@
+"""play.py on a freshly trained checkpoint: metrics, TorchScript/ONNX export, video, errors."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from ctypes.util import find_library
+from pathlib import Path
+
+import pytest
+
+import play
+import train
+
+ROOT = Path(__file__).resolve().parents[1]
+SMALL = ["agent.num_steps_per_env=4", "agent.algorithm.num_mini_batches=2"]
+
+
+@pytest.fixture(scope="module")
+def checkpoint(tmp_path_factory):
+    root = tmp_path_factory.mktemp("logs")
+    assert train.main(["--task", "Quadruped-Velocity", "--num_envs", "4", "--max_iterations", "1", "--device", "cpu",
+                       "--log_root", str(root), *SMALL]) == 0
+    (run,) = (root / "Quadruped-Velocity").iterdir()
+    return run / "model_0.pt"
+
+
+def test_play_reports_metrics_and_exports(checkpoint, tmp_path):
+    out = tmp_path / "metrics.json"
+    export = tmp_path / "exported"
+    code = play.main(["--task", "Quadruped-Velocity", "--checkpoint", str(checkpoint), "--num_envs", "2",
+                      "--steps", "40", "--warmup_steps", "5", "--device", "cpu", "--json", str(out),
+                      "--export", str(export)])
+    assert code == 0
+    metrics = json.loads(out.read_text())["metrics"]
+    assert metrics["velocity_error_xy"] is not None and metrics["velocity_error_xy"] >= 0.0
+    assert (export / "policy.pt").is_file() and (export / "policy.onnx").is_file()
+
+
+def test_play_errors(checkpoint, capsys):
+    assert play.main(["--task", "Quadruped-Velocity", "--checkpoint", "/no/such.pt", "--device", "cpu"]) == 2
+    assert "does not exist" in capsys.readouterr().err
+    assert play.main(["--task", "Quadruped-Velocity-Forward", "--checkpoint", str(checkpoint), "--num_envs", "2",
+                      "--device", "cpu"]) == 2
+    assert "trained for task 'Quadruped-Velocity'" in capsys.readouterr().err
+
+
+@pytest.mark.skipif(find_library("EGL") is None, reason="EGL libraries missing (apt-get install libegl1 libgl1-mesa-dri)")
+def test_play_records_video(checkpoint, tmp_path):
+    video = tmp_path / "play.mp4"
+    env = {**os.environ, "MUJOCO_GL": "egl"}
+    res = subprocess.run([sys.executable, str(ROOT / "play.py"), "--task", "Quadruped-Velocity", "--checkpoint",
+                          str(checkpoint), "--num_envs", "1", "--steps", "10", "--video", str(video),
+                          "--video_steps", "10", "--device", "cpu"], env=env, capture_output=True, text=True, cwd=ROOT)
+    assert res.returncode == 0, res.stderr
+    assert video.is_file() and video.stat().st_size > 1000
