@@ -161,3 +161,20 @@ def test_manager_table_lists_terms():
     rm = RewardManager({"a": RewardTermCfg(func=reward_a, weight=2.0)}, fake_env())
     text = str(rm)
     assert "Rewards (1 terms)" in text and "reward_a" in text and "2.0" in text
+
+
+def test_curriculum_changes_a_reward_weight_after_its_step_count():
+    from contact_explicit.managers import CurriculumManager, CurriculumTermCfg
+    from contact_explicit.mdp import modify_reward_weight
+
+    env = fake_env()
+    env.reward_manager = RewardManager({"a": RewardTermCfg(func=reward_a, weight=2.0)}, env)
+    env.common_step_counter = 10
+    cm = CurriculumManager({"w": CurriculumTermCfg(func=modify_reward_weight,
+                                                   params={"term_name": "a", "weight": 0.5, "num_steps": 20})}, env)
+    mask = torch.ones(3, dtype=torch.bool)
+    cm.compute(mask)
+    assert env.reward_manager.cfgs["a"].weight == 2.0
+    env.common_step_counter = 20
+    cm.compute(mask)
+    assert env.reward_manager.cfgs["a"].weight == 0.5 and cm.log() == {"Curriculum/w": 0.5}
