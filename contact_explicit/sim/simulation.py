@@ -107,7 +107,12 @@ class Simulation:
         # Overflows are reported through `overflow` (sticky per world until reset), not printed
         # by every world every step.
         self.model.opt.warn_overflow = 0
-        self._stream = wp.stream_from_torch(torch.cuda.current_stream(self.device)) if self.wp_device.is_cuda else None
+        self._stream = None
+        if self.wp_device.is_cuda:
+            # One stream for warp and torch, so their launches stay ordered without syncs. It
+            # must be warp's own stream: graphs cannot be captured on torch's legacy default one.
+            self._stream = self.wp_device.stream
+            torch.cuda.set_stream(wp.stream_to_torch(self._stream))
 
         d = self.data
         t = wp.to_torch
