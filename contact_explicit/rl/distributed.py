@@ -10,6 +10,7 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass
 
+from contact_explicit.sim.simulation import resolve_device
 from contact_explicit.utils.config import ConfigError
 
 #: NVLink multicast (NVLS) is off on the lent multi-GPU machines; set before NCCL initialises.
@@ -50,4 +51,6 @@ def distributed_context(device: str, seed: int, environ: dict | None = None) -> 
         device = f"cuda:{local_rank}"
         for k, v in NCCL_DEFAULTS.items():
             env.setdefault(k, v)
+    else:
+        device = resolve_device(device)
     return DistributedContext(world_size, rank, local_rank, device, seed + rank)
