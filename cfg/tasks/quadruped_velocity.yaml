@@ -70,6 +70,9 @@ env:
     joint_limits: {func: joint_pos_limits, weight: -10.0}
     feet_air_time: {func: FeetAirTime, weight: 0.25, params: {command_name: base_velocity, threshold: 0.4}}
     leg_contacts: {func: undesired_contacts, weight: -1.0, params: {sensor: legs}}
+    # Without it, early episodes whose penalties outweigh tracking teach the policy to fall
+    # on purpose (seen on the first GPU run: episodes shrank to ~0.4 s).
+    termination: {func: is_terminated, weight: -200.0}
 
   terminations:
     time_out: {func: time_out, time_out: true}
