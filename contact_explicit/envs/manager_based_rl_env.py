@@ -85,8 +85,9 @@ class ManagerBasedRlEnv(VecEnv):
         self.action_manager = ActionManager(cfg.actions, self)
         self.num_actions = self.action_manager.total_dim
         self.event_manager.apply("startup", self._all)
-        self.reward_manager = RewardManager(cfg.rewards, self)
+        # Rewards may read this step's terminations (e.g. a termination penalty).
         self.termination_manager = TerminationManager(cfg.terminations, self)
+        self.reward_manager = RewardManager(cfg.rewards, self)
         self.curriculum_manager = CurriculumManager(cfg.curriculum, self)
         self._reset_envs(self._all, log=False)
         self.observation_manager = ObservationManager(cfg.observations, self)
