@@ -56,3 +56,12 @@ def test_play_records_video(checkpoint, tmp_path):
                           "--video_steps", "10", "--device", "cpu"], env=env, capture_output=True, text=True, cwd=ROOT)
     assert res.returncode == 0, res.stderr
     assert video.is_file() and video.stat().st_size > 1000
+
+
+def test_committed_checkpoint_plays_out_of_the_box(tmp_path):
+    out = tmp_path / "m.json"
+    assert play.main(["--task", "Quadruped-Velocity", "--num_envs", "2", "--steps", "60", "--warmup_steps", "10",
+                      "--device", "cpu", "--json", str(out), "env.observations.policy.enable_corruption=false"]) == 0
+    metrics = json.loads(out.read_text())["metrics"]
+    # the trained policy tracks its commands; an untrained one is off by ~0.5 m/s
+    assert metrics["velocity_error_xy"] < 0.3
