@@ -12,7 +12,7 @@ env:
     terrain: {type: plane, friction: [1.0, 0.005, 0.0001]}
     contact_sensors:
       base: {bodies: base}                        # trunk on the ground ends the episode
-      legs: {bodies: ".*_(thigh|calf)"}           # knees and thighs should not touch
+      legs: {geoms: ".*_(thigh|calf)"}            # thigh and shin geoms (not the feet) should not touch
   sim:
     dt: 0.005
     decimation: 4

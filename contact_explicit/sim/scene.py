@@ -12,6 +12,16 @@ from contact_explicit.utils.config import ConfigError
 
 
 @dataclass
+class BoxCfg:
+    """A static box on the ground (a block, step or stepping stone)."""
+
+    pos: list[float]
+    """Centre (m), world frame."""
+    size: list[float]
+    """Half-extents (m)."""
+
+
+@dataclass
 class TerrainCfg:
     """Ground the robot stands on."""
 
@@ -21,6 +31,8 @@ class TerrainCfg:
     """Sliding, torsional and rolling friction of the ground."""
     size: float = 0.0
     """Half-extent of the plane (m); 0 is infinite."""
+    boxes: list[BoxCfg] = field(default_factory=list)
+    """Static boxes placed on the plane (same in every world)."""
 
 
 @dataclass
@@ -126,6 +138,12 @@ def build_scene(cfg: SceneCfg) -> Scene:
         conaffinity=1,
         rgba=[0.35, 0.4, 0.45, 1.0],
     )
+    for i, box in enumerate(cfg.terrain.boxes):
+        if len(box.pos) != 3 or len(box.size) != 3 or min(box.size) <= 0:
+            raise ConfigError(f"scene.terrain.boxes[{i}]: pos needs 3 values and size 3 positive half-extents, "
+                              f"got pos={box.pos} size={box.size}")
+        spec.worldbody.add_geom(name=f"terrain_box{i}", type=mujoco.mjtGeom.mjGEOM_BOX, pos=box.pos, size=box.size,
+                                friction=cfg.terrain.friction, contype=1, conaffinity=1, rgba=[0.5, 0.45, 0.4, 1.0])
     spec.worldbody.add_light(pos=[0, 0, 3], dir=[0, 0, -1], type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL)
 
     groups: dict[str, tuple[list[str], bool]] = {}

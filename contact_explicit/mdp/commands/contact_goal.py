@@ -1,0 +1,327 @@
+"""Contact-goal command: where and when each end-effector must touch the world.
+
+Per environment and end-effector ``e`` the command holds the next two contact locations
+``p_1, p_2`` (world frame), the next two contact indicators ``I_1, I_2``, the duration ``S`` of
+the current contact command and the time left ``s``. Phases follow the paper:
+
+    hold    if I_1 = 1
+    reach   if I_1 = 0 and s <= delta
+    detach  if I_1 = 0 and s >  delta
+
+The plan is a gait (cyclic indicator rows, ``cfg/gaits.yaml``) laid out as footholds: a base
+path from a stride length, stance widths, a heading or a yaw rate, and per-foot offsets, all
+sampled per environment at start-up (optionally per reset). Row ``n`` of the plan (an absolute
+counter) lasts one command duration; the plan advances one row when ``s`` has run out and the
+advance rule holds (desired contact achieved, base over the footholds); a goal reached that way
+earns the progress bonus. A plan that stays overdue for ``max_overdue_s`` advances anyway, so
+a policy that cannot make the contact is not stuck forever.
+
+Tensors are ``(num_envs, num_ee, ...)``; nothing loops over environments or end-effectors.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import torch
+
+from contact_explicit.managers.command_manager import CommandTerm
+from contact_explicit.mdp.commands.gaits import GaitTable
+from contact_explicit.utils.config import ConfigError
+from contact_explicit.utils.math import quat_apply_inverse, yaw_from_quat
+
+
+def foothold_positions(n_land: torch.Tensor, theta0: torch.Tensor, origin: torch.Tensor, heading: torch.Tensor,
+                       yaw_rate: torch.Tensor, stride: torch.Tensor, rows_per_cycle: torch.Tensor,
+                       row_time: float, foot_local: torch.Tensor, height: float) -> torch.Tensor:
+    """Footholds of plan rows ``n_land`` (num_envs, num_ee) as world positions (num_envs, num_ee, 3).
+
+    The base reference moves ``stride / rows_per_cycle`` per row along ``theta + heading`` while
+    its yaw ``theta`` turns by ``yaw_rate * row_time`` per row; a foothold is the base reference
+    of its landing row plus the foot's local position (num_envs, num_ee, 2) rotated by that yaw.
+    The sum over rows has the closed form ``sin(n d/2) / sin(d/2)`` (``n`` for d -> 0), valid for
+    negative rows too (footholds placed before the plan started).
+    """
+    n = n_land.float()
+    dtheta = (yaw_rate * row_time)[:, None]                      # (N, 1)
+    half = 0.5 * dtheta
+    small = half.abs() < 1e-6
+    ratio = torch.where(small, n, torch.sin(n * half) / torch.where(small, torch.ones_like(half), torch.sin(half)))
+    step = (stride / rows_per_cycle.float())[:, None]            # (N, 1) m per row
+    ang = (theta0 + heading)[:, None] + (n - 1.0) * half          # (N, E)
+    base_xy = origin[:, None, :] + (step * ratio)[..., None] * torch.stack([torch.cos(ang), torch.sin(ang)], dim=-1)
+    theta = theta0[:, None] + dtheta * n                          # (N, E)
+    c, s = torch.cos(theta), torch.sin(theta)
+    fx, fy = foot_local[..., 0], foot_local[..., 1]
+    xy = base_xy + torch.stack([c * fx - s * fy, s * fx + c * fy], dim=-1)
+    return torch.cat([xy, torch.full_like(xy[..., :1], height)], dim=-1)
+
+
+def contact_phases(indicator: torch.Tensor, time_left: torch.Tensor, delta: float) -> dict[str, torch.Tensor]:
+    """Reach / hold / detach masks (num_envs, num_ee) from ``I_1`` (num_envs, num_ee) and ``s`` (num_envs,)."""
+    late = (time_left <= delta)[:, None]
+    return {"hold": indicator, "reach": ~indicator & late, "detach": ~indicator & ~late}
+
+
+class ContactGoalCommand(CommandTerm):
+    """Contact goals for every end-effector of the robot (see module docstring)."""
+
+    @dataclass
+    class Params:
+        gaits: list[str] = ("trot",)
+        """Gaits drawn per environment (names in cfg/gaits.yaml)."""
+        gait_weights: list[float] | None = None
+        """Relative probability of each gait; None is uniform."""
+        command_duration: tuple[float, float] = (0.34, 0.36)
+        """Duration S of each contact command (s), drawn per command."""
+        delta: float = 0.1
+        """Reach window: the last ``delta`` seconds of an air command are the reach phase (s)."""
+        stride_length: tuple[float, float] = (0.0, 0.3)
+        """Distance each foot advances per gait cycle (m)."""
+        stance_width: tuple[float, float] = (0.1, 0.3)
+        """Distance between left and right footholds (m), drawn per front/hind pair."""
+        foot_x: list[float] = (0.1934, 0.1934, -0.1934, -0.1934)
+        """Nominal longitudinal foothold of each end-effector in the base frame (m)."""
+        foot_side: list[int] = (1, -1, 1, -1)
+        """+1 for a left end-effector, -1 for a right one."""
+        foot_pair: list[int] = (0, 0, 1, 1)
+        """Which stance width (pair index) each end-effector uses."""
+        foot_offset: tuple[float, float] = (-0.15, 0.15)
+        """Per-foot longitudinal and lateral offsets (m), drawn per environment."""
+        heading: tuple[float, float] = (-math.pi, math.pi)
+        """Direction of travel relative to the robot's initial yaw (rad)."""
+        yaw_rate: tuple[float, float] = (-math.pi, math.pi)
+        """Yaw rate of curved plans (rad/s)."""
+        curved_fraction: float = 0.5
+        """Fraction of environments following a curved path (the others go straight)."""
+        resample_plan_on_reset: bool = False
+        """Draw a new plan (gait and geometry) at every reset instead of once at start-up."""
+        switch_gait: bool = False
+        """Draw a new gait when the resampling timer fires (switching gaits inside an episode)."""
+        advance_requires_contact: bool = True
+        """Advance only when every end-effector's actual contact equals I_1."""
+        progress_threshold: float | None = 0.3
+        """Advance only when the base (on the ground) is within this distance of the footholds' centre (m)."""
+        max_overdue_s: float = 1.0
+        """Advance anyway (no bonus) after the plan has waited this long (s)."""
+        contact_height: float | None = None
+        """Height of the end-effector site on flat ground (m); None uses the contact geom's radius."""
+
+    def __init__(self, env, cfg, name=""):
+        super().__init__(env, cfg, name)
+        p = self.params
+        robot = env.robot
+        E = robot.num_ee
+        for field_name in ("foot_x", "foot_side", "foot_pair"):
+            if len(getattr(p, field_name)) != E:
+                raise ConfigError(f"{name}.params.{field_name} needs one value per end-effector "
+                                  f"({E}: {', '.join(robot.ee_names)}), got {list(getattr(p, field_name))}")
+        self.gait_table = GaitTable.build(list(p.gaits), E, self.device)
+        weights = p.gait_weights or [1.0] * len(p.gaits)
+        if len(weights) != len(p.gaits) or min(weights) < 0 or sum(weights) <= 0:
+            raise ConfigError(f"{name}.params.gait_weights must be {len(p.gaits)} non-negative values, got {weights}")
+        self._gait_probs = torch.tensor(weights, dtype=torch.float32, device=self.device)
+        if p.contact_height is None:
+            sizes = env.sim.mj_model.geom_size[robot.ee_geom_ids, 0]
+            self.height = float(sizes.mean())
+        else:
+            self.height = p.contact_height
+        self.row_time = 0.5 * (p.command_duration[0] + p.command_duration[1])
+        N, dev = self.num_envs, self.device
+        self._foot_x = torch.tensor(p.foot_x, dtype=torch.float32, device=dev)
+        self._foot_side = torch.tensor(p.foot_side, dtype=torch.float32, device=dev)
+        self._foot_pair = torch.tensor(p.foot_pair, dtype=torch.long, device=dev)
+        num_pairs = int(self._foot_pair.max()) + 1
+
+        # Plan geometry, per environment.
+        self.gait = torch.zeros(N, dtype=torch.long, device=dev)
+        self.theta0 = torch.zeros(N, device=dev)
+        self.origin = torch.zeros(N, 2, device=dev)
+        self.heading = torch.zeros(N, device=dev)
+        self.yaw_rate = torch.zeros(N, device=dev)
+        self.stride = torch.zeros(N, device=dev)
+        self.width = torch.zeros(N, num_pairs, device=dev)
+        self.offsets = torch.zeros(N, E, 2, device=dev)
+        # Plan progress.
+        self.row = torch.zeros(N, dtype=torch.long, device=dev)
+        """Absolute plan row n, (num_envs,)."""
+        self.duration = torch.zeros(N, device=dev)
+        """Duration S of the current contact command (s), (num_envs,)."""
+        self.time_left_contact = torch.zeros(N, device=dev)
+        """Time left s in the current contact command (s), (num_envs,); negative while overdue."""
+        self.overdue = torch.zeros(N, device=dev)
+        self.goal_reached = torch.zeros(N, device=dev)
+        """1 where a goal was reached (plan advanced by the rule) this step, (num_envs,)."""
+        # Current goals.
+        self.indicator = torch.zeros(N, E, dtype=torch.bool, device=dev)
+        """I_1: contact wanted now, (num_envs, num_ee)."""
+        self.next_indicator = torch.zeros(N, E, dtype=torch.bool, device=dev)
+        """I_2: contact wanted after the next switch, (num_envs, num_ee)."""
+        self.location = torch.zeros(N, E, 3, device=dev)
+        """p_1: contact location of the current goal, world frame, (num_envs, num_ee, 3)."""
+        self.next_location = torch.zeros(N, E, 3, device=dev)
+        """p_2: contact location after the next switch, world frame, (num_envs, num_ee, 3)."""
+
+        self.metrics = {k: torch.zeros(N, device=dev) for k in
+                        ("contact_location_error", "hamming_distance", "goals_reached")}
+        self._loc_count = torch.zeros(N, device=dev)
+        all_envs = torch.ones(N, dtype=torch.bool, device=dev)
+        self._sample_plan(all_envs)
+
+    # ---------------------------------------------------------------------------------------
+    # Sampling
+    # ---------------------------------------------------------------------------------------
+
+    def _uniform(self, rng: tuple[float, float], *shape) -> torch.Tensor:
+        return torch.rand(self.num_envs, *shape, device=self.device) * (rng[1] - rng[0]) + rng[0]
+
+    def _sample_gait(self, mask: torch.Tensor) -> None:
+        new = torch.multinomial(self._gait_probs, self.num_envs, replacement=True)
+        self.gait.copy_(torch.where(mask, new, self.gait))
+
+    def _sample_plan(self, mask: torch.Tensor) -> None:
+        """Gait and plan geometry for the environments in ``mask``."""
+        p = self.params
+        self._sample_gait(mask)
+        m1, m3 = mask[:, None], mask[:, None, None]
+        self.heading.copy_(torch.where(mask, self._uniform(p.heading), self.heading))
+        curved = torch.rand(self.num_envs, device=self.device) < p.curved_fraction
+        self.yaw_rate.copy_(torch.where(mask, self._uniform(p.yaw_rate) * curved, self.yaw_rate))
+        self.stride.copy_(torch.where(mask, self._uniform(p.stride_length), self.stride))
+        self.width.copy_(torch.where(m1, self._uniform(p.stance_width, self.width.shape[1]), self.width))
+        self.offsets.copy_(torch.where(m3, self._uniform(p.foot_offset, *self.offsets.shape[1:]), self.offsets))
+
+    def _draw_duration(self, mask: torch.Tensor) -> None:
+        lo, hi = self.params.command_duration
+        new = torch.rand(self.num_envs, device=self.device) * (hi - lo) + lo
+        self.duration.copy_(torch.where(mask, new, self.duration))
+        self.time_left_contact.copy_(torch.where(mask, new, self.time_left_contact))
+
+    # ---------------------------------------------------------------------------------------
+    # Plan
+    # ---------------------------------------------------------------------------------------
+
+    @property
+    def foot_local(self) -> torch.Tensor:
+        """Foot positions relative to the base reference, base-yaw frame, (num_envs, num_ee, 2)."""
+        y = self._foot_side * 0.5 * self.width[:, self._foot_pair]
+        return torch.stack([self._foot_x.expand_as(y), y], dim=-1) + self.offsets
+
+    def _refresh(self) -> None:
+        """Recompute I_1, I_2, p_1, p_2 from the plan row (all environments)."""
+        t = self.gait_table
+        R = t.num_rows[self.gait]                                   # (N,)
+        k1 = torch.remainder(self.row, R)
+        k2 = torch.remainder(self.row + 1, R)
+        self.indicator.copy_(t.rows[self.gait, k1])
+        self.next_indicator.copy_(t.rows[self.gait, k2])
+        land1 = self.row[:, None] + t.landing[self.gait, k1]
+        land2 = (self.row + 1)[:, None] + t.landing[self.gait, k2]
+        args = (self.theta0, self.origin, self.heading, self.yaw_rate, self.stride, R, self.row_time,
+                self.foot_local, self.height)
+        self.location.copy_(foothold_positions(land1, *args))
+        self.next_location.copy_(foothold_positions(land2, *args))
+
+    @property
+    def phases(self) -> dict[str, torch.Tensor]:
+        """Reach / hold / detach masks, (num_envs, num_ee) bool each."""
+        return contact_phases(self.indicator, self.time_left_contact, self.params.delta)
+
+    @property
+    def command(self) -> torch.Tensor:
+        """(num_envs, num_ee, 8): I_1, I_2, p_1 (world), p_2 (world)."""
+        return torch.cat([self.indicator[..., None].float(), self.next_indicator[..., None].float(),
+                          self.location, self.next_location], dim=-1)
+
+    def locations_b(self) -> tuple[torch.Tensor, torch.Tensor]:
+        """p_1 and p_2 relative to the base, in the base frame, (num_envs, num_ee, 3) each."""
+        robot = self.env.robot
+        q = robot.root_quat_w[:, None, :].expand(-1, robot.num_ee, -1)
+        base = robot.root_pos_w[:, None, :]
+        return quat_apply_inverse(q, self.location - base), quat_apply_inverse(q, self.next_location - base)
+
+    # ---------------------------------------------------------------------------------------
+    # Manager hooks
+    # ---------------------------------------------------------------------------------------
+
+    def compute(self, dt: float) -> None:
+        p = self.params
+        robot = self.env.robot
+        contact = robot.ee_contact
+        self._update_metrics()
+        self._steps += 1
+        self.time_left_contact.sub_(dt)
+        due = self.time_left_contact <= 0.0
+        ok = due.clone()
+        if p.advance_requires_contact:
+            ok &= (contact == self.indicator).all(dim=1)
+        if p.progress_threshold is not None:
+            centre = self.location[..., :2].mean(dim=1)
+            ok &= (robot.root_pos_w[:, :2] - centre).norm(dim=1) < p.progress_threshold
+        forced = due & (self.overdue >= p.max_overdue_s)
+        advance = ok | forced
+        self.goal_reached.copy_(ok.float())
+        self.metrics["goals_reached"] += self.goal_reached
+        self.overdue.copy_(torch.where(due & ~advance, self.overdue + dt, torch.zeros_like(self.overdue)))
+        self.row += advance.long()
+        self._draw_duration(advance)
+        if p.switch_gait:
+            self.time_left.sub_(dt)
+            expired = self.time_left <= 0.0
+            self._draw_time(expired)
+            self._sample_gait(expired)
+        self._refresh()
+
+    def reset(self, env_mask: torch.Tensor) -> None:
+        for v in self.metrics.values():
+            v.masked_fill_(env_mask, 0.0)
+        self._loc_count.masked_fill_(env_mask, 0.0)
+        self._steps.masked_fill_(env_mask, 0.0)
+        if self.params.resample_plan_on_reset:
+            self._sample_plan(env_mask)
+        robot = self.env.robot
+        # The plan starts where the robot stands, oriented with its yaw.
+        self.origin.copy_(torch.where(env_mask[:, None], robot.root_pos_w[:, :2], self.origin))
+        self.theta0.copy_(torch.where(env_mask, yaw_from_quat(robot.root_quat_w), self.theta0))
+        self.row.masked_fill_(env_mask, 0)
+        self.overdue.masked_fill_(env_mask, 0.0)
+        self.goal_reached.masked_fill_(env_mask, 0.0)
+        self._draw_duration(env_mask)
+        self._draw_time(env_mask)
+        self._refresh()
+
+    def _update_metrics(self) -> None:
+        robot = self.env.robot
+        contact = robot.ee_contact
+        both = self.indicator & contact
+        err = (self.location - robot.ee_pos_w).norm(dim=-1)
+        self.metrics["contact_location_error"] += (err * both).sum(dim=1)
+        self._loc_count += both.float().sum(dim=1)
+        self.metrics["hamming_distance"] += (self.indicator != contact).float().mean(dim=1)
+
+    def episode_metrics(self) -> dict[str, torch.Tensor]:
+        steps = self._steps.clamp(min=1)
+        return {
+            "contact_location_error": self.metrics["contact_location_error"] / self._loc_count.clamp(min=1),
+            "hamming_distance": self.metrics["hamming_distance"] / steps,
+            "goals_reached": self.metrics["goals_reached"].clone(),
+        }
+
+    def _resample(self, env_mask: torch.Tensor) -> None:
+        self._sample_gait(env_mask)
+
+    # ---------------------------------------------------------------------------------------
+
+    PHASE_COLOURS = {"hold": (0.1, 0.8, 0.2, 0.9), "reach": (1.0, 0.8, 0.0, 0.9), "detach": (0.2, 0.4, 1.0, 0.9)}
+
+    def debug_markers(self, env_id: int) -> list[tuple[list[float], float, tuple[float, ...]]]:
+        """(position, radius, rgba) of env ``env_id``'s goals: p_1 coloured by phase, p_2 faint."""
+        phases = {k: v[env_id].tolist() for k, v in self.phases.items()}
+        p1, p2 = self.location[env_id].tolist(), self.next_location[env_id].tolist()
+        out = []
+        for e in range(len(p1)):
+            phase = next(k for k in ("hold", "reach", "detach") if phases[k][e])
+            out.append((p1[e], 0.03, self.PHASE_COLOURS[phase]))
+            out.append((p2[e], 0.015, (0.8, 0.8, 0.8, 0.5)))
+        return out

@@ -1,0 +1,220 @@
+"""Contact-goal command: phases, plan generation, gait validation, rewards and contact detection."""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+import pytest
+import torch
+
+from contact_explicit.mdp import contact as cterms
+from contact_explicit.mdp.commands import (
+    GaitTable,
+    contact_phases,
+    foothold_positions,
+    landing_offsets,
+    load_gaits,
+    validate_gait,
+)
+from contact_explicit.rl.runner import make_env
+from contact_explicit.sim import SceneCfg, SimCfg, Simulation, build_scene
+from contact_explicit.sim.articulation import Articulation
+from contact_explicit.sim.scene import BoxCfg, TerrainCfg
+from contact_explicit.utils.config import ConfigError
+from tests.conftest import small_task
+
+# (I_1, s, delta) -> phase
+PHASE_CASES = [
+    (1, 0.30, 0.1, "hold"), (1, 0.05, 0.1, "hold"), (1, -0.2, 0.1, "hold"),
+    (0, 0.30, 0.1, "detach"), (0, 0.11, 0.1, "detach"),
+    (0, 0.10, 0.1, "reach"), (0, 0.02, 0.1, "reach"), (0, -0.1, 0.1, "reach"),
+    (0, 0.25, 0.3, "reach"),
+]
+
+
+@pytest.mark.parametrize("indicator,s,delta,expected", PHASE_CASES)
+def test_phase_logic(indicator, s, delta, expected):
+    phases = contact_phases(torch.tensor([[bool(indicator)]]), torch.tensor([s]), delta)
+    assert [k for k, v in phases.items() if v.item()] == [expected]
+
+
+def test_gait_library_and_bad_gaits():
+    gaits = load_gaits()
+    assert set(gaits) == {"trot", "pace", "bound", "jump", "crawl"}
+    assert gaits["crawl"].shape == (4, 4) and (gaits["crawl"].sum(1) == 3).all()
+    with pytest.raises(ConfigError, match=r"gait 'hop': row 1 \[1, 0, 1\] has 3 entries, expected 4"):
+        validate_gait("hop", [[1, 1, 1, 1], [1, 0, 1]])
+    with pytest.raises(ConfigError, match=r"must hold only 0 and 1"):
+        validate_gait("hop", [[1, 2, 1, 1], [0, 0, 0, 0]])
+    with pytest.raises(ConfigError, match="end-effector 2 never lifts"):
+        validate_gait("hop", [[1, 0, 1, 1], [0, 1, 1, 0]])
+    with pytest.raises(ConfigError, match=r"unknown gait 'gallop'; valid: trot, pace, bound, jump, crawl"):
+        GaitTable.build(["trot", "gallop"], 4, "cpu")
+    with pytest.raises(ConfigError, match="rows of width 4, but the robot has 2 end-effectors"):
+        GaitTable.build(["trot"], 2, "cpu")
+    with pytest.raises(ConfigError, match="unknown gait 'galop'"):
+        make_env(small_task("Quadruped-MultiGait", 2, ("env.commands.contact_goal.params.gaits=[trot, galop]",)),
+                 device="cpu", verbose=False)
+
+
+def test_landing_offsets_point_to_the_stance_start():
+    crawl = np.array(load_gaits()["crawl"])
+    land = landing_offsets(crawl)
+    # Row 0 is [1, 1, 0, 1] (FL, FR, RL, RR): FL landed at row -2 (after its swing in row 1 of the
+    # previous cycle), FR lands at row 0 itself, RL swings towards row 1, RR landed at row -1.
+    assert land[0].tolist() == [-2, 0, 1, -1]
+    for k in range(4):
+        for e in range(4):
+            target = (k + land[k, e]) % 4
+            assert crawl[target, e] == 1 and crawl[(target - 1) % 4, e] == 0
+
+
+def test_straight_plan_moves_each_foot_one_stride_per_cycle():
+    N, E = 3, 4
+    stride = torch.tensor([0.0, 0.1, 0.3])
+    R = torch.tensor([2, 2, 4])
+    local = torch.tensor([[0.19, 0.1], [0.19, -0.1], [-0.19, 0.1], [-0.19, -0.1]]).expand(N, E, 2)
+    args = dict(theta0=torch.tensor([0.0, 0.5, -1.0]), origin=torch.zeros(N, 2), heading=torch.tensor([0.0, 1.0, 0.3]),
+                yaw_rate=torch.zeros(N), stride=stride, rows_per_cycle=R, row_time=0.35, foot_local=local, height=0.02)
+    n0 = torch.zeros(N, E, dtype=torch.long)
+    p0 = foothold_positions(n0, **args)
+    p1 = foothold_positions(n0 + R[:, None], **args)
+    step = (p1 - p0)[..., :2].norm(dim=-1)
+    assert torch.allclose(step, stride[:, None].expand(N, E), atol=1e-5)
+    direction = torch.atan2((p1 - p0)[1, 0, 1], (p1 - p0)[1, 0, 0])
+    assert math.isclose(direction.item(), 0.5 + 1.0, abs_tol=1e-5)   # theta0 + heading
+    assert torch.allclose(p0[..., 2], torch.full((N, E), 0.02))
+    # row 0 footholds are the local layout rotated by the initial yaw
+    c, s = math.cos(0.5), math.sin(0.5)
+    assert torch.allclose(p0[1, 0, :2], torch.tensor([c * 0.19 - s * 0.1, s * 0.19 + c * 0.1]), atol=1e-6)
+
+
+def test_curved_plan_turns_at_the_yaw_rate():
+    local = torch.zeros(1, 40, 2)  # 40 plan rows of one foot at the base reference
+    args = dict(theta0=torch.zeros(1), origin=torch.zeros(1, 2), heading=torch.zeros(1), yaw_rate=torch.tensor([1.0]),
+                stride=torch.tensor([0.2]), rows_per_cycle=torch.tensor([2]), row_time=0.35, foot_local=local, height=0.0)
+    p = foothold_positions(torch.arange(40)[None], **args)[0]
+    # chord of each row is 0.1 m and consecutive chords turn by yaw_rate * row_time
+    chords = p[1:, :2] - p[:-1, :2]
+    assert torch.allclose(chords.norm(dim=-1), torch.full((39,), 0.1), atol=1e-5)
+    turn = torch.atan2(chords[1:, 1], chords[1:, 0]) - torch.atan2(chords[:-1, 1], chords[:-1, 0])
+    assert torch.allclose(torch.remainder(turn + math.pi, 2 * math.pi) - math.pi, torch.full((38,), 0.35), atol=1e-4)
+
+
+@pytest.fixture(scope="module")
+def gait_env():
+    torch.manual_seed(3)
+    return make_env(small_task("Quadruped-MultiGait", 6), device="cpu", verbose=False)
+
+
+def test_plan_is_reproducible_by_seed_and_inside_its_ranges(gait_env):
+    g = gait_env.command_manager.get("contact_goal")
+    torch.manual_seed(3)
+    again = make_env(small_task("Quadruped-MultiGait", 6), device="cpu", verbose=False).command_manager.get("contact_goal")
+    for name in ("gait", "stride", "width", "offsets", "heading", "yaw_rate"):
+        assert torch.equal(getattr(g, name), getattr(again, name)), name
+    p = g.params
+    assert ((g.stride >= p.stride_length[0]) & (g.stride <= p.stride_length[1])).all()
+    assert ((g.width >= p.stance_width[0]) & (g.width <= p.stance_width[1])).all()
+    assert ((g.offsets >= p.foot_offset[0]) & (g.offsets <= p.foot_offset[1])).all()
+    assert ((g.yaw_rate == 0) | ((g.yaw_rate >= -math.pi) & (g.yaw_rate <= math.pi))).all()
+    durations = g.duration
+    assert ((durations >= 0.34) & (durations <= 0.36)).all()
+
+
+def test_rewards_on_hand_set_goals(gait_env):
+    env = gait_env
+    env.reset()
+    for _ in range(20):  # settle on all four feet
+        env.step(torch.zeros(env.num_envs, 12))
+    g = env.command_manager.get("contact_goal")
+    contact = env.robot.ee_contact
+    assert contact.float().mean() > 0.9
+    feet = env.robot.ee_pos_w
+    offset = torch.tensor([0.05, 0.0, 0.0])
+    g.location.copy_(feet + offset)                    # d = 0.05 m for every foot
+    g.indicator.copy_(torch.tensor([True, True, False, False]).expand_as(g.indicator))
+    g.time_left_contact.fill_(0.05)                    # s <= delta: the air feet are reaching
+    sigma, alpha = 0.25, 1.0
+    k = math.exp(-0.05 / sigma**2)
+    hold_expected = (1 + alpha * k) * contact[:, :2].float().sum(dim=1)   # FL, FR wanted and touching
+    assert torch.allclose(cterms.contact_hold(env, "contact_goal", sigma, alpha), hold_expected, atol=1e-4)
+    assert torch.allclose(cterms.contact_reach(env, "contact_goal", sigma), torch.full((6,), 2 * k), atol=1e-4)
+    # a foot in the air earns detach reward only when it is not touching anything
+    g.time_left_contact.fill_(0.3)
+    assert torch.equal(cterms.contact_detach(env, "contact_goal"), (~contact[:, 2:]).float().sum(dim=1))
+    assert torch.equal(cterms.contact_reach(env, "contact_goal", sigma), torch.zeros(6))
+    # ... nor hold reward for feet the plan wants in the air
+    g.indicator.zero_()
+    assert torch.equal(cterms.contact_hold(env, "contact_goal", sigma, alpha), torch.zeros(6))
+    dist = cterms.contact_goal_distance(env, "contact_goal")
+    assert torch.allclose(dist, torch.full((6, 4), 0.05), atol=1e-5)
+
+
+def test_detach_reward_for_lifted_feet():
+    task = small_task("Quadruped-MultiGait", 2)
+    env = make_env(task, device="cpu", verbose=False)
+    env.robot.sim.qpos[:, 2] = 0.6                     # hold the robot in the air
+    env.robot.sim.forward()
+    g = env.command_manager.get("contact_goal")
+    g.indicator.zero_()
+    g.time_left_contact.fill_(0.3)
+    # sensordata is from the last physics step: step once with the robot high above the floor
+    env.robot.sim.step()
+    assert not env.robot.ee_contact.any()
+    assert torch.equal(cterms.contact_detach(env, "contact_goal"), torch.full((2,), 4.0))
+
+
+def test_goals_advance_only_when_contact_and_base_rule_hold(gait_env):
+    env = gait_env
+    g = env.command_manager.get("contact_goal")
+    env.reset()
+    g.time_left_contact.fill_(0.01)
+    g.indicator.copy_(env.robot.ee_contact)            # desired contact achieved everywhere
+    g.location[..., :2] = env.robot.root_pos_w[:, None, :2]  # base right over the footholds
+    g.indicator[0] = ~g.indicator[0]                   # except in env 0
+    row = g.row.clone()
+    env.command_manager.compute(env.step_dt)
+    assert g.row[0] == row[0] and (g.row[1:] == row[1:] + 1).all()
+    assert g.goal_reached.tolist() == [0.0] + [1.0] * 5
+    assert g.metrics["goals_reached"][1:].eq(1).all()
+
+
+# Equal thigh angles front and rear put all four feet at one height below the base.
+LEVEL_POSE = [0.1, 0.9, -1.5, -0.1, 0.9, -1.5, 0.1, 0.9, -1.5, -0.1, 0.9, -1.5]
+
+
+def _foot_offset_from_base(scene) -> np.ndarray:
+    d = mujoco.MjData(scene.model)
+    d.qpos[7:] = LEVEL_POSE
+    d.qpos[2] = 0.5
+    mujoco.mj_forward(scene.model, d)
+    fl = scene.model.site("FL_foot").id
+    return d.site_xpos[fl] - d.qpos[:3]
+
+
+def test_contact_detection_on_known_scenes():
+    """World 0 stands on the floor, world 1 hangs 10 cm above it, world 2 rests only its front-left
+    foot on a block (the block stands where only world 2's robot is)."""
+    probe = build_scene(SceneCfg(robot="go2"))
+    off = _foot_offset_from_base(probe)
+    block_xy = np.array([5.0, 0.0]) + off[:2]
+    block_top = 0.08
+    scene = build_scene(SceneCfg(robot="go2", terrain=TerrainCfg(boxes=[
+        BoxCfg(pos=[float(block_xy[0]), float(block_xy[1]), block_top / 2], size=[0.05, 0.05, block_top / 2])])))
+    sim = Simulation(scene.model, SimCfg(), num_envs=3, device="cpu")
+    robot = Articulation(scene, sim)
+    q = np.tile(scene.model.qpos0, (3, 1))
+    q[:, 7:] = LEVEL_POSE
+    foot_r = 0.022
+    q[0, 2] = -off[2] + foot_r - 0.001                 # feet just touching the floor
+    q[1, 2] = -off[2] + foot_r + 0.10
+    q[2, :2] = [5.0, 0.0]
+    q[2, 2] = -off[2] + foot_r + block_top - 0.001     # FL on the block, others 8 cm above the floor
+    sim.qpos[:] = torch.tensor(q, dtype=torch.float32)
+    sim.ctrl_target[:] = sim.qpos[:, 7:]
+    sim.forward()
+    sim.step()
+    assert robot.ee_contact.int().tolist() == [[1, 1, 1, 1], [0, 0, 0, 0], [1, 0, 0, 0]]
