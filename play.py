@@ -130,7 +130,7 @@ def play(task: Any, args: argparse.Namespace, checkpoint: Path | None) -> int:
     def on_step(step: int, evaluator: Evaluator) -> None:
         nonlocal recorder
         if recorder is not None:
-            recorder.add_frame(env.sim.qpos[0].cpu().numpy())
+            recorder.add_frame(env.sim.qpos[0].cpu().numpy(), markers=goal_markers(env, 0))
             if step >= args.video_steps:
                 print(f"wrote {recorder.frames_written} frames to {recorder.close()}")
                 recorder = None
@@ -155,6 +155,21 @@ def play(task: Any, args: argparse.Namespace, checkpoint: Path | None) -> int:
 
 
 # Video -------------------------------------------------------------------------------------
+
+def goal_markers(env: Any, env_id: int) -> list:
+    """Spheres for the goals of every command term that draws them (contact targets by phase)."""
+    import numpy as np
+
+    from contact_explicit.viz import Marker
+
+    markers = []
+    for term in env.command_manager.terms.values():
+        draw = getattr(term, "debug_markers", None)
+        if draw is not None:
+            markers += [Marker(np.asarray(pos, dtype=np.float64), radius, np.asarray(rgba, dtype=np.float64))
+                        for pos, radius, rgba in draw(env_id)]
+    return markers
+
 
 def open_recorder(env: Any, path: str) -> Any:
     """A VideoRecorder of env 0 that follows the robot's base, at the env's control rate."""

@@ -218,3 +218,34 @@ def test_contact_detection_on_known_scenes():
     sim.forward()
     sim.step()
     assert robot.ee_contact.int().tolist() == [[1, 1, 1, 1], [0, 0, 0, 0], [1, 0, 0, 0]]
+
+
+def test_multigait_trains_and_reports_contact_metrics(tmp_path):
+    import json
+
+    import play
+    import train
+
+    assert train.main(["--task", "Quadruped-MultiGait", "--num_envs", "4", "--max_iterations", "1", "--device", "cpu",
+                       "--log_root", str(tmp_path), "agent.num_steps_per_env=4",
+                       "agent.algorithm.num_mini_batches=2"]) == 0
+    (run,) = (tmp_path / "Quadruped-MultiGait").iterdir()
+    out = tmp_path / "m.json"
+    assert play.main(["--task", "Quadruped-MultiGait", "--checkpoint", str(run / "model_0.pt"), "--num_envs", "2",
+                      "--steps", "30", "--warmup_steps", "2", "--device", "cpu", "--json", str(out)]) == 0
+    metrics = json.loads(out.read_text())["metrics"]
+    assert 0.0 <= metrics["hamming_distance"] <= 1.0
+    assert metrics["contact_location_error"] is None or metrics["contact_location_error"] >= 0.0
+
+
+def test_goal_markers_are_coloured_by_phase(gait_env):
+    import play
+
+    g = gait_env.command_manager.get("contact_goal")
+    g.indicator[0] = torch.tensor([True, False, False, True])
+    g.time_left_contact[0] = 0.05
+    markers = play.goal_markers(gait_env, 0)
+    assert len(markers) == 8  # p_1 and p_2 of four feet
+    colours = [tuple(m.rgba) for m in markers[::2]]
+    hold, reach = g.PHASE_COLOURS["hold"], g.PHASE_COLOURS["reach"]
+    assert colours == [hold, reach, reach, hold]

@@ -10,8 +10,12 @@ Two kinds of metrics come out of :func:`evaluate`:
   metrics therefore show up without changes here.
 * Direct per-step measurements that do not wait for episodes to end: for every
   :class:`~contact_explicit.mdp.commands.velocity.UniformVelocityCommand`, the planar velocity
-  error ``velocity_error_xy`` (m/s) and ``yaw_rate_error`` (rad/s); plus ``fall_rate`` (share of
-  finished episodes that ended by a failure, not a time-out) and ``episodes``.
+  error ``velocity_error_xy`` (m/s) and ``yaw_rate_error`` (rad/s); for every
+  :class:`~contact_explicit.mdp.commands.ContactGoalCommand`, ``hamming_distance`` (desired vs
+  actual contact, per foot and step) and ``contact_location_error`` (m, feet wanted and touching);
+  plus ``fall_rate`` (share of finished episodes that ended by a failure, not a time-out),
+  ``fall_fraction_started`` (falls per episode started, unfinished ones counted as not fallen)
+  and ``episodes``.
 
 Usage::
 
@@ -28,6 +32,7 @@ from typing import Any
 import torch
 from tensordict import TensorDict
 
+from contact_explicit.mdp.commands.contact_goal import ContactGoalCommand
 from contact_explicit.mdp.commands.velocity import UniformVelocityCommand
 
 __all__ = ["EPISODE_LOG_PREFIXES", "Evaluator", "evaluate"]
@@ -78,6 +83,13 @@ class Evaluator:
         # Per velocity term: summed xy error, summed yaw error; one shared count of valid samples.
         self._vel_sums = {name: (zero(), zero()) for name in self.velocity_terms}
         self._vel_count = zero()
+        self.goal_terms: dict[str, ContactGoalCommand] = {
+            name: term for name, term in env.command_manager.terms.items() if isinstance(term, ContactGoalCommand)
+        }
+        # Per contact-goal term: summed Hamming distance (per foot and step) over valid env-steps,
+        # summed contact-location error and its count (feet wanted and touching).
+        self._goal_sums = {name: (zero(), zero(), zero()) for name in self.goal_terms}
+        self._goal_steps = zero()
         self._episodes = zero()
         self._falls = zero()
         # extras["log"] accumulators: episode keys -> (sum of value * episodes, episodes);
@@ -104,6 +116,7 @@ class Evaluator:
         # The command the policy acted on: the env may resample it inside step(), and the
         # commands' own metrics also compare the pre-resampling command with the new velocity.
         commands = {name: term.command.clone() for name, term in self.velocity_terms.items()}
+        goals = {name: (t.indicator.clone(), t.location.clone()) for name, t in self.goal_terms.items()}
         obs, _, dones, extras = env.step(actions)
         self.policy.reset(dones)  # type: ignore[attr-defined]
         self._obs = obs
@@ -125,6 +138,17 @@ class Evaluator:
                 xy_sum, yaw_sum = self._vel_sums[name]
                 xy_sum += ((cmd[:, :2] - v_xy).norm(dim=1).to(torch.float64) * valid).sum()
                 yaw_sum += ((cmd[:, 2] - w_z).abs().to(torch.float64) * valid).sum()
+
+        if self.steps_done > self.warmup_steps and self.goal_terms:
+            valid = env.episode_length_buf >= self.min_episode_steps
+            self._goal_steps += valid.sum()
+            contact, feet = env.robot.ee_contact, env.robot.ee_pos_w
+            for name, (wanted, location) in goals.items():
+                ham, err, count = self._goal_sums[name]
+                ham += ((wanted != contact).to(torch.float64).mean(dim=1) * valid).sum()
+                both = wanted & contact & valid[:, None]
+                err += ((location - feet).norm(dim=-1).to(torch.float64) * both).sum()
+                count += both.sum()
 
         for key, value in (extras.get("log") or {}).items():
             value = torch.as_tensor(value, device=env.device).to(torch.float64).mean()
@@ -148,7 +172,14 @@ class Evaluator:
             suffix = "" if single else f"/{name}"
             out[f"velocity_error_xy{suffix}"] = ratio(xy_sum, self._vel_count)
             out[f"yaw_rate_error{suffix}"] = ratio(yaw_sum, self._vel_count)
+        single_goal = len(self.goal_terms) == 1
+        for name, (ham, err, count) in self._goal_sums.items():
+            suffix = "" if single_goal else f"/{name}"
+            out[f"hamming_distance{suffix}"] = ratio(ham, self._goal_steps)
+            out[f"contact_location_error{suffix}"] = ratio(err, count)
         out["fall_rate"] = ratio(self._falls, self._episodes)
+        # Episodes started = one per env plus one per reset; unfinished ones count as not fallen.
+        out["fall_fraction_started"] = ratio(self._falls, self._episodes + self.env.num_envs)
         out["episodes"] = float(self._episodes)
         for key in sorted(self._log_sums):
             total, weight = self._log_sums[key]
