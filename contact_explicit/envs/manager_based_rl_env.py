@@ -31,29 +31,36 @@ from contact_explicit.utils.config import ConfigError
 
 
 class EpisodeLog:
-    """Sums of per-episode statistics over finished episodes, reported as exact means per window."""
+    """Sums of per-episode statistics over finished episodes, reported as exact means per window.
+
+    The statistics of one reset are reduced together (one matrix-vector product), and the
+    set of keys is fixed by the first call.
+    """
 
     def __init__(self, device: str):
         self.device = device
-        self.sums: dict[str, torch.Tensor] = {}
+        self.keys: list[str] | None = None
+        self.sums: torch.Tensor | None = None
         self.count = torch.zeros((), device=device)
 
     def add(self, values: dict[str, torch.Tensor], done: torch.Tensor) -> None:
         """Add the per-env values (num_envs,) of the environments in ``done`` (num_envs,) bool."""
-        for k, v in values.items():
-            s = self.sums.setdefault(k, torch.zeros((), device=self.device))
-            s += (v * done).sum()
-
-    def add_count(self, done: torch.Tensor) -> None:
-        self.count += done.sum()
+        if self.keys is None:
+            self.keys = list(values)
+            self.sums = torch.zeros(len(self.keys), device=self.device)
+        stacked = torch.stack([values[k] for k in self.keys], dim=0)   # (num_keys, num_envs)
+        done_f = done.float()
+        self.sums += stacked @ done_f
+        self.count += done_f.sum()
 
     def flush(self) -> dict[str, torch.Tensor]:
-        n = self.count.clamp(min=1)
-        out = {k: s / n for k, s in self.sums.items()}
+        if self.keys is None:
+            return {}
+        means = self.sums / self.count.clamp(min=1)
+        out = dict(zip(self.keys, means.unbind(0)))
         # Zeroed in place: buffers created under torch.inference_mode (rollouts) must not be
         # replaced by tensors that later in-place updates outside it cannot touch.
-        for s in self.sums.values():
-            s.zero_()
+        self.sums.zero_()
         self.count.zero_()
         return out
 
@@ -75,6 +82,8 @@ class ManagerBasedRlEnv(VecEnv):
         self.episode_length_buf = torch.zeros(self.num_envs, dtype=torch.long, device=self.device)
         self.common_step_counter = 0
         self._all = torch.ones(self.num_envs, dtype=torch.bool, device=self.device)
+        self._zeros3 = torch.zeros(self.num_envs, 3, device=self.device)
+        self._zeros_joints = torch.zeros(self.num_envs, self.robot.num_joints, device=self.device)
         self._log = EpisodeLog(self.device)
         self._sensor_found = {name: torch.tensor(g.found_adr, device=self.device) for name, g in self.scene.sensors.items()}
         self.extras: dict = {"log": {}}
@@ -163,21 +172,20 @@ class ManagerBasedRlEnv(VecEnv):
     def _reset_envs(self, env_mask: torch.Tensor, log: bool = True) -> None:
         """Reset the environments in ``env_mask`` (num_envs,) bool; the others are untouched."""
         if log:
-            self._log.add_count(env_mask)
-            self._log.add(self.reward_manager.episode_log_values(self.max_episode_length * self.step_dt), env_mask)
-            self._log.add({f"Episode_Termination/{k}": v.float() for k, v in self.termination_manager.term_dones.items()},
-                          env_mask)
-            self._log.add(self.command_manager.episode_metrics(), env_mask)
-            self._log.add({"Episode/length_s": self.episode_length_buf.float() * self.step_dt}, env_mask)
+            stats = {**self.reward_manager.episode_log_values(self.max_episode_length * self.step_dt),
+                     **{f"Episode_Termination/{k}": v.float() for k, v in self.termination_manager.term_dones.items()},
+                     **self.command_manager.episode_metrics(),
+                     "Episode/length_s": self.episode_length_buf.float() * self.step_dt}
+            self._log.add(stats, env_mask)
             self.curriculum_manager.compute(env_mask)
         self.sim.reset_mask.copy_(env_mask)
         self.sim.reset()
         robot = self.robot
         n = self.num_envs
+        zero3, zero_joints = self._zeros3, self._zeros_joints
         robot.write_root_state(env_mask, robot.default_root_pos.expand(n, 3), robot.default_root_quat.expand(n, 4),
-                               torch.zeros(n, 3, device=self.device), torch.zeros(n, 3, device=self.device))
-        robot.write_joint_state(env_mask, robot.default_joint_pos.expand(n, -1),
-                                torch.zeros(n, robot.num_joints, device=self.device))
+                               zero3, zero3)
+        robot.write_joint_state(env_mask, robot.default_joint_pos.expand(n, -1), zero_joints)
         self.event_manager.apply("reset", env_mask)
         self.sim.forward()
         self.action_manager.reset(env_mask)

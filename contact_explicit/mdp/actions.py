@@ -43,6 +43,7 @@ class JointPositionAction(ActionTerm):
             raise ConfigError(f"{name}: joints without a position actuator: {', '.join(missing)}")
         self.joint_ids = joints
         self.actuator_ids = [act_of[j] for j in joints]
+        self._ctrl_idx = torch.tensor(self.actuator_ids, dtype=torch.long, device=self.device)
         self.action_dim = len(joints)
         self.offset = robot.default_joint_pos[joints].clone() if p.use_default_offset else torch.zeros(len(joints), device=self.device)
         self.target = self.offset.expand(self.num_envs, -1).clone()
@@ -59,7 +60,7 @@ class JointPositionAction(ActionTerm):
             self.target.copy_(new)
 
     def apply(self) -> None:
-        self.env.sim.ctrl_target[:, self.actuator_ids] = self.target
+        self.env.sim.ctrl_target[:, self._ctrl_idx] = self.target
 
     def reset(self, env_mask: torch.Tensor) -> None:
         self.target.copy_(torch.where(env_mask[:, None], self.offset, self.target))

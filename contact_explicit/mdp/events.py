@@ -6,6 +6,7 @@ on the host which environments they act on.
 
 from __future__ import annotations
 
+import functools
 import re
 from typing import TYPE_CHECKING
 
@@ -20,13 +21,21 @@ if TYPE_CHECKING:
 _POSE_KEYS = ("x", "y", "z", "roll", "pitch", "yaw")
 
 
-def _uniform(env, ranges: dict[str, tuple[float, float]], keys=_POSE_KEYS) -> torch.Tensor:
-    """(num_envs, len(keys)) samples; a key missing from ``ranges`` samples 0."""
+@functools.lru_cache(maxsize=256)
+def _bounds(items: tuple, keys: tuple[str, ...], device: str) -> tuple[torch.Tensor, torch.Tensor]:
+    """Device tensors of the lower and upper bounds, built once per distinct range set."""
+    ranges = dict(items)
     for k in ranges:
         if k not in keys:
             raise ConfigError(f"unknown range key '{k}'; valid: {', '.join(keys)}")
-    lo = torch.tensor([ranges.get(k, (0.0, 0.0))[0] for k in keys], device=env.device)
-    hi = torch.tensor([ranges.get(k, (0.0, 0.0))[1] for k in keys], device=env.device)
+    lo = torch.tensor([float(ranges.get(k, (0.0, 0.0))[0]) for k in keys], device=device)
+    hi = torch.tensor([float(ranges.get(k, (0.0, 0.0))[1]) for k in keys], device=device)
+    return lo, hi
+
+
+def _uniform(env, ranges: dict[str, tuple[float, float]], keys=_POSE_KEYS) -> torch.Tensor:
+    """(num_envs, len(keys)) samples; a key missing from ``ranges`` samples 0."""
+    lo, hi = _bounds(tuple((k, tuple(v)) for k, v in ranges.items()), tuple(keys), env.device)
     return torch.rand(env.num_envs, len(keys), device=env.device) * (hi - lo) + lo
 
 

@@ -57,5 +57,4 @@ def ee_contact(env: "ManagerBasedRlEnv") -> torch.Tensor:
 
 def ee_friction(env: "ManagerBasedRlEnv") -> torch.Tensor:
     """Sliding friction of each end-effector geom, (num_envs, num_ee). Privileged (critic)."""
-    ids = env.robot.ee_geom_ids
-    return env.sim.model_fields["geom_friction"][:, ids, 0]
+    return env.sim.model_fields["geom_friction"][:, env.robot.ee_geom_index, 0]

@@ -14,11 +14,12 @@ from contact_explicit.utils.config import ConfigError
 from contact_explicit.utils.math import quat_apply_inverse
 
 
-def _index(sel: list[int]) -> slice | list[int]:
-    """A slice when the addresses are contiguous (views, no gather), else the list."""
+def _index(sel: list[int], device: str) -> slice | torch.Tensor:
+    """A slice when the addresses are contiguous (a view, no gather), else a device index tensor
+    (indexing with a Python list would copy the list to the device at every call)."""
     if sel and sel == list(range(sel[0], sel[0] + len(sel))):
         return slice(sel[0], sel[0] + len(sel))
-    return sel
+    return torch.tensor(sel, dtype=torch.long, device=device)
 
 
 class Articulation:
@@ -46,14 +47,15 @@ class Articulation:
         joints = [j for j in range(mjm.njnt) if int(mjm.jnt_type[j]) in (int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE))]
         self.joint_names: list[str] = [mjm.joint(j).name for j in joints]
         self.num_joints = len(joints)
-        self._qpos_idx = _index([int(mjm.jnt_qposadr[j]) for j in joints])
-        self._dof_idx = _index([int(mjm.jnt_dofadr[j]) for j in joints])
+        self._qpos_idx = _index([int(mjm.jnt_qposadr[j]) for j in joints], device)
+        self._dof_idx = _index([int(mjm.jnt_dofadr[j]) for j in joints], device)
 
         # Actuators driving robot joints, in joint order.
         act_of_joint = {int(mjm.actuator_trnid[a, 0]): a for a in range(mjm.nu)
                         if int(mjm.actuator_trntype[a]) == int(mujoco.mjtTrn.mjTRN_JOINT)}
         self.actuated_joints = [i for i, j in enumerate(joints) if j in act_of_joint]
         self.actuator_ids = [act_of_joint[joints[i]] for i in self.actuated_joints]
+        self._act_idx = _index(self.actuator_ids, device)
 
         default = torch.zeros(self.num_joints)
         for i, name in enumerate(self.joint_names):
@@ -78,10 +80,12 @@ class Articulation:
         for ee, sid in zip(self.cfg.end_effectors, self.ee_site_ids):
             if sid < 0:
                 raise ConfigError(f"robot '{self.cfg.name}': end-effector '{ee.name}' names site '{ee.site}', which the MJCF lacks")
-        self._ee_sites = _index(self.ee_site_ids)
+        self._ee_sites = _index(self.ee_site_ids, device)
         self.ee_geom_ids = [mujoco.mj_name2id(mjm, mujoco.mjtObj.mjOBJ_GEOM, ee.geom) for ee in self.cfg.end_effectors]
+        self.ee_geom_index = _index(self.ee_geom_ids, device)
+        """End-effector geom ids as an index for batched model fields."""
         ee_sensor = scene.sensors[EE_SENSOR]
-        self._ee_found = _index(ee_sensor.found_adr)
+        self._ee_found = _index(ee_sensor.found_adr, device)
         self._ee_force = torch.tensor(ee_sensor.force_adr, device=device)[:, None] + torch.arange(3, device=device)
         self.gravity_dir_w = torch.tensor([0.0, 0.0, -1.0], device=device).expand(sim.num_envs, 3)
 
@@ -145,7 +149,7 @@ class Articulation:
     @property
     def joint_torque(self) -> torch.Tensor:
         """Actuator torques of the last physics step, (num_envs, num_actuated)."""
-        return self.sim.actuator_force[:, self.actuator_ids]
+        return self.sim.actuator_force[:, self._act_idx]
 
     def write_joint_state(self, mask: torch.Tensor, pos: torch.Tensor, vel: torch.Tensor) -> None:
         """Set joint positions and velocities (num_envs, num_joints) where ``mask`` (num_envs,) is set."""
