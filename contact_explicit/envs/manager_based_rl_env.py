@@ -27,6 +27,7 @@ from contact_explicit.managers import (
     TerminationManager,
 )
 from contact_explicit.sim import Articulation, Simulation, build_scene
+from contact_explicit.sim.objects import RigidObject
 from contact_explicit.utils.config import ConfigError
 
 
@@ -75,6 +76,8 @@ class ManagerBasedRlEnv(VecEnv):
         self.scene = build_scene(cfg.scene)
         self.sim = Simulation(self.scene.model, cfg.sim, cfg.num_envs, device)
         self.robot = Articulation(self.scene, self.sim)
+        self.objects = {name: RigidObject(name, obj, self.sim) for name, obj in cfg.scene.objects.items()}
+        """Free objects by name."""
         self.num_envs = cfg.num_envs
         self.device = self.sim.device
         self.step_dt = self.sim.step_dt
@@ -186,6 +189,8 @@ class ManagerBasedRlEnv(VecEnv):
         robot.write_root_state(env_mask, robot.default_root_pos.expand(n, 3), robot.default_root_quat.expand(n, 4),
                                zero3, zero3)
         robot.write_joint_state(env_mask, robot.default_joint_pos.expand(n, -1), zero_joints)
+        for obj in self.objects.values():
+            obj.write_state(env_mask, obj.default_pos.expand(n, 3), obj.default_quat.expand(n, 4))
         self.event_manager.apply("reset", env_mask)
         self.sim.forward()
         self.action_manager.reset(env_mask)

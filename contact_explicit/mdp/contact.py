@@ -1,6 +1,6 @@
 """Contact-goal terms: the paper's observations and reach / hold / detach rewards.
 
-Each reads a :class:`~contact_explicit.mdp.commands.ContactGoalCommand` by name. Rewards are
+Each reads a contact-goal command (:class:`~contact_explicit.mdp.commands.ContactGoalBase`) by name. Rewards are
 summed over end-effectors; ``d`` is the L2 distance between the goal location ``p_1`` and the
 end-effector position, and the paper's kernel is ``exp(-d / sigma^2)``.
 """
@@ -11,20 +11,20 @@ from typing import TYPE_CHECKING
 
 import torch
 
-from contact_explicit.mdp.commands.contact_goal import ContactGoalCommand
+from contact_explicit.mdp.commands.contact_goal import ContactGoalBase
 
 if TYPE_CHECKING:
     from contact_explicit.envs import ManagerBasedRlEnv
 
 
-def _goal(env: "ManagerBasedRlEnv", command_name: str) -> ContactGoalCommand:
+def _goal(env: "ManagerBasedRlEnv", command_name: str) -> ContactGoalBase:
     term = env.command_manager.get(command_name)
-    if not isinstance(term, ContactGoalCommand):
-        raise TypeError(f"command '{command_name}' is a {type(term).__name__}, not a ContactGoalCommand")
+    if not isinstance(term, ContactGoalBase):
+        raise TypeError(f"command '{command_name}' is a {type(term).__name__}, not a contact-goal command")
     return term
 
 
-def _distance(env: "ManagerBasedRlEnv", goal: ContactGoalCommand) -> torch.Tensor:
+def _distance(env: "ManagerBasedRlEnv", goal: ContactGoalBase) -> torch.Tensor:
     """|p_1 - p_act| per end-effector, (num_envs, num_ee)."""
     return (goal.location - env.robot.ee_pos_w).norm(dim=-1)
 

@@ -11,7 +11,7 @@ Two kinds of metrics come out of :func:`evaluate`:
 * Direct per-step measurements that do not wait for episodes to end: for every
   :class:`~contact_explicit.mdp.commands.velocity.UniformVelocityCommand`, the planar velocity
   error ``velocity_error_xy`` (m/s) and ``yaw_rate_error`` (rad/s); for every
-  :class:`~contact_explicit.mdp.commands.ContactGoalCommand`, ``hamming_distance`` (desired vs
+  :class:`~contact_explicit.mdp.commands.ContactGoalBase`, ``hamming_distance`` (desired vs
   actual contact, per foot and step) and ``contact_location_error`` (m, feet wanted and touching);
   plus ``fall_rate`` (share of finished episodes that ended by a failure, not a time-out),
   ``fall_fraction_started`` (falls per episode started, unfinished ones counted as not fallen)
@@ -32,7 +32,7 @@ from typing import Any
 import torch
 from tensordict import TensorDict
 
-from contact_explicit.mdp.commands.contact_goal import ContactGoalCommand
+from contact_explicit.mdp.commands.contact_goal import ContactGoalBase
 from contact_explicit.mdp.commands.velocity import UniformVelocityCommand
 
 __all__ = ["EPISODE_LOG_PREFIXES", "Evaluator", "evaluate"]
@@ -83,8 +83,8 @@ class Evaluator:
         # Per velocity term: summed xy error, summed yaw error; one shared count of valid samples.
         self._vel_sums = {name: (zero(), zero()) for name in self.velocity_terms}
         self._vel_count = zero()
-        self.goal_terms: dict[str, ContactGoalCommand] = {
-            name: term for name, term in env.command_manager.terms.items() if isinstance(term, ContactGoalCommand)
+        self.goal_terms: dict[str, ContactGoalBase] = {
+            name: term for name, term in env.command_manager.terms.items() if isinstance(term, ContactGoalBase)
         }
         # Per contact-goal term: summed Hamming distance (per foot and step) over valid env-steps,
         # summed contact-location error and its count (feet wanted and touching).

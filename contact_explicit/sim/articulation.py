@@ -39,10 +39,13 @@ class Articulation:
             raise ConfigError(f"robot '{self.cfg.name}': base_body '{self.cfg.base_body}' is not a body of the MJCF")
         free = [j for j in range(mjm.njnt) if mjm.jnt_type[j] == int(mujoco.mjtJoint.mjJNT_FREE)
                 and mjm.jnt_bodyid[j] == self.base_body_id]
-        if not free:
-            raise ConfigError(f"robot '{self.cfg.name}': base body '{self.cfg.base_body}' has no free joint")
-        self.root_qpos_adr = int(mjm.jnt_qposadr[free[0]])
-        self.root_dof_adr = int(mjm.jnt_dofadr[free[0]])
+        self.fixed_base = not free
+        if self.fixed_base and not self.cfg.fixed_base:
+            raise ConfigError(f"robot '{self.cfg.name}': base body '{self.cfg.base_body}' has no free joint "
+                              "(set fixed_base: true for a welded base)")
+        self.root_qpos_adr = int(mjm.jnt_qposadr[free[0]]) if free else -1
+        self.root_dof_adr = int(mjm.jnt_dofadr[free[0]]) if free else -1
+        self._zero_vel = torch.zeros(sim.num_envs, 3, device=device)
 
         joints = [j for j in range(mjm.njnt) if int(mjm.jnt_type[j]) in (int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE))]
         self.joint_names: list[str] = [mjm.joint(j).name for j in joints]
@@ -102,21 +105,29 @@ class Articulation:
     @property
     def root_pos_w(self) -> torch.Tensor:
         """Base position, (num_envs, 3)."""
+        if self.fixed_base:
+            return self.sim.xpos[:, self.base_body_id]
         return self.sim.qpos[:, self.root_qpos_adr:self.root_qpos_adr + 3]
 
     @property
     def root_quat_w(self) -> torch.Tensor:
         """Base orientation (w, x, y, z), (num_envs, 4)."""
+        if self.fixed_base:
+            return self.sim.xquat[:, self.base_body_id]
         return self.sim.qpos[:, self.root_qpos_adr + 3:self.root_qpos_adr + 7]
 
     @property
     def root_lin_vel_w(self) -> torch.Tensor:
         """Base linear velocity in the world frame, (num_envs, 3) (MuJoCo free-joint convention)."""
+        if self.fixed_base:
+            return self._zero_vel
         return self.sim.qvel[:, self.root_dof_adr:self.root_dof_adr + 3]
 
     @property
     def root_ang_vel_b(self) -> torch.Tensor:
         """Base angular velocity in the base frame, (num_envs, 3) (MuJoCo free-joint convention)."""
+        if self.fixed_base:
+            return self._zero_vel
         return self.sim.qvel[:, self.root_dof_adr + 3:self.root_dof_adr + 6]
 
     @property
@@ -159,7 +170,12 @@ class Articulation:
 
     def write_root_state(self, mask: torch.Tensor, pos: torch.Tensor, quat: torch.Tensor,
                          lin_vel_w: torch.Tensor, ang_vel_b: torch.Tensor) -> None:
-        """Set base pose and velocity where ``mask`` is set; shapes (num_envs, 3 / 4 / 3 / 3)."""
+        """Set base pose and velocity where ``mask`` is set; shapes (num_envs, 3 / 4 / 3 / 3).
+
+        A welded base (``fixed_base``) stays where the scene put it.
+        """
+        if self.fixed_base:
+            return
         m = mask[:, None]
         q, v = self.root_qpos_adr, self.root_dof_adr
         self.sim.qpos[:, q:q + 3] = torch.where(m, pos, self.root_pos_w)

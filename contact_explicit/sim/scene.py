@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 import mujoco
 
 from contact_explicit.robots.robot_cfg import RobotCfg, load_robot_cfg
+from contact_explicit.sim.objects import ObjectCfg, TableCfg, add_object, add_table
 from contact_explicit.utils.config import ConfigError
 
 
@@ -61,6 +62,10 @@ class SceneCfg:
     """The ground."""
     contact_sensors: dict[str, ContactSensorCfg] = field(default_factory=dict)
     """Extra named contact sensors (the end-effectors always get one, named ``end_effectors``)."""
+    table: TableCfg | None = None
+    """A static table, for manipulation."""
+    objects: dict[str, ObjectCfg] = field(default_factory=dict)
+    """Free rigid objects by name (body, free joint and geom all take the name)."""
 
 
 #: Name of the contact sensor group every scene gets for the robot's end-effectors.
@@ -117,6 +122,18 @@ def _apply_actuator_gains(spec: mujoco.MjSpec, robot: RobotCfg) -> None:
             spec.joint(joint).armature = group.armature
 
 
+def _fix_base(spec: mujoco.MjSpec, robot: RobotCfg) -> None:
+    """Weld the base to the world at the spawn pose: drop its free joint."""
+    base = spec.body(robot.base_body)
+    if base is None:
+        raise ConfigError(f"robot '{robot.name}': base_body '{robot.base_body}' is not a body of the MJCF")
+    for joint in list(base.joints):
+        if joint.type == mujoco.mjtJoint.mjJNT_FREE:
+            spec.delete(joint)
+    base.pos = robot.init_pos
+    base.quat = robot.init_quat
+
+
 def build_scene(cfg: SceneCfg) -> Scene:
     """Compose robot, terrain and sensors into one MjModel (``MjSpec``) and index its sensors."""
     robot = load_robot_cfg(cfg.robot)
@@ -138,6 +155,12 @@ def build_scene(cfg: SceneCfg) -> Scene:
         conaffinity=1,
         rgba=[0.35, 0.4, 0.45, 1.0],
     )
+    if robot.fixed_base:
+        _fix_base(spec, robot)
+    if cfg.table is not None:
+        add_table(spec, cfg.table)
+    for name, obj in cfg.objects.items():
+        add_object(spec, name, obj)
     for i, box in enumerate(cfg.terrain.boxes):
         if len(box.pos) != 3 or len(box.size) != 3 or min(box.size) <= 0:
             raise ConfigError(f"scene.terrain.boxes[{i}]: pos needs 3 values and size 3 positive half-extents, "

@@ -64,7 +64,100 @@ def contact_phases(indicator: torch.Tensor, time_left: torch.Tensor, delta: floa
     return {"hold": indicator, "reach": ~indicator & late, "detach": ~indicator & ~late}
 
 
-class ContactGoalCommand(CommandTerm):
+class ContactGoalBase(CommandTerm):
+    """What every contact-goal command exposes, whatever plans its goals (gaits, objects).
+
+    Subclasses fill ``indicator``/``next_indicator`` (I_1, I_2), ``location``/``next_location``
+    (p_1, p_2, world frame), ``time_left_contact`` (s), ``duration`` (S) and ``goal_reached``;
+    this class derives phases, base-frame locations, tracking metrics and debug markers.
+    """
+
+    #: Duration-independent reach window (s); subclasses read it from their params.
+    delta: float
+
+    def _init_goal_buffers(self, num_ee: int) -> None:
+        N, dev = self.num_envs, self.device
+        self.indicator = torch.zeros(N, num_ee, dtype=torch.bool, device=dev)
+        """I_1: contact wanted now, (num_envs, num_ee)."""
+        self.next_indicator = torch.zeros(N, num_ee, dtype=torch.bool, device=dev)
+        """I_2: contact wanted after the next switch, (num_envs, num_ee)."""
+        self.location = torch.zeros(N, num_ee, 3, device=dev)
+        """p_1: contact location of the current goal, world frame, (num_envs, num_ee, 3)."""
+        self.next_location = torch.zeros(N, num_ee, 3, device=dev)
+        """p_2: contact location after the next switch, world frame, (num_envs, num_ee, 3)."""
+        self.duration = torch.zeros(N, device=dev)
+        """Duration S of the current contact command (s), (num_envs,)."""
+        self.time_left_contact = torch.zeros(N, device=dev)
+        """Time left s in the current contact command (s), (num_envs,); negative while overdue."""
+        self.goal_reached = torch.zeros(N, device=dev)
+        """1 where a goal was reached (the plan advanced by its rule) this step, (num_envs,)."""
+        self.metrics = {k: torch.zeros(N, device=dev) for k in
+                        ("contact_location_error", "hamming_distance", "goals_reached")}
+        self._loc_count = torch.zeros(N, device=dev)
+
+    def _draw_duration(self, mask: torch.Tensor, rng: tuple[float, float]) -> None:
+        lo, hi = rng
+        new = torch.rand(self.num_envs, device=self.device) * (hi - lo) + lo
+        self.duration.copy_(torch.where(mask, new, self.duration))
+        self.time_left_contact.copy_(torch.where(mask, new, self.time_left_contact))
+
+    @property
+    def phases(self) -> dict[str, torch.Tensor]:
+        """Reach / hold / detach masks, (num_envs, num_ee) bool each."""
+        return contact_phases(self.indicator, self.time_left_contact, self.delta)
+
+    @property
+    def command(self) -> torch.Tensor:
+        """(num_envs, num_ee, 8): I_1, I_2, p_1 (world), p_2 (world)."""
+        return torch.cat([self.indicator[..., None].float(), self.next_indicator[..., None].float(),
+                          self.location, self.next_location], dim=-1)
+
+    def locations_b(self) -> tuple[torch.Tensor, torch.Tensor]:
+        """p_1 and p_2 relative to the base, in the base frame, (num_envs, num_ee, 3) each."""
+        robot = self.env.robot
+        q = robot.root_quat_w[:, None, :].expand(-1, robot.num_ee, -1)
+        base = robot.root_pos_w[:, None, :]
+        return quat_apply_inverse(q, self.location - base), quat_apply_inverse(q, self.next_location - base)
+
+    def _reset_metrics(self, env_mask: torch.Tensor) -> None:
+        for v in self.metrics.values():
+            v.masked_fill_(env_mask, 0.0)
+        self._loc_count.masked_fill_(env_mask, 0.0)
+        self._steps.masked_fill_(env_mask, 0.0)
+        self.goal_reached.masked_fill_(env_mask, 0.0)
+
+    def _update_metrics(self) -> None:
+        robot = self.env.robot
+        contact = robot.ee_contact
+        both = self.indicator & contact
+        err = (self.location - robot.ee_pos_w).norm(dim=-1)
+        self.metrics["contact_location_error"] += (err * both).sum(dim=1)
+        self._loc_count += both.float().sum(dim=1)
+        self.metrics["hamming_distance"] += (self.indicator != contact).float().mean(dim=1)
+
+    def episode_metrics(self) -> dict[str, torch.Tensor]:
+        steps = self._steps.clamp(min=1)
+        return {
+            "contact_location_error": self.metrics["contact_location_error"] / self._loc_count.clamp(min=1),
+            "hamming_distance": self.metrics["hamming_distance"] / steps,
+            "goals_reached": self.metrics["goals_reached"].clone(),
+        }
+
+    PHASE_COLOURS = {"hold": (0.1, 0.8, 0.2, 0.9), "reach": (1.0, 0.8, 0.0, 0.9), "detach": (0.2, 0.4, 1.0, 0.9)}
+
+    def debug_markers(self, env_id: int) -> list[tuple[list[float], float, tuple[float, ...]]]:
+        """(position, radius, rgba) of env ``env_id``'s goals: p_1 coloured by phase, p_2 faint."""
+        phases = {k: v[env_id].tolist() for k, v in self.phases.items()}
+        p1, p2 = self.location[env_id].tolist(), self.next_location[env_id].tolist()
+        out = []
+        for e in range(len(p1)):
+            phase = next(k for k in ("hold", "reach", "detach") if phases[k][e])
+            out.append((p1[e], 0.03, self.PHASE_COLOURS[phase]))
+            out.append((p2[e], 0.015, (0.8, 0.8, 0.8, 0.5)))
+        return out
+
+
+class ContactGoalCommand(ContactGoalBase):
     """Contact goals for every end-effector of the robot (see module docstring)."""
 
     @dataclass
@@ -146,26 +239,9 @@ class ContactGoalCommand(CommandTerm):
         # Plan progress.
         self.row = torch.zeros(N, dtype=torch.long, device=dev)
         """Absolute plan row n, (num_envs,)."""
-        self.duration = torch.zeros(N, device=dev)
-        """Duration S of the current contact command (s), (num_envs,)."""
-        self.time_left_contact = torch.zeros(N, device=dev)
-        """Time left s in the current contact command (s), (num_envs,); negative while overdue."""
         self.overdue = torch.zeros(N, device=dev)
-        self.goal_reached = torch.zeros(N, device=dev)
-        """1 where a goal was reached (plan advanced by the rule) this step, (num_envs,)."""
-        # Current goals.
-        self.indicator = torch.zeros(N, E, dtype=torch.bool, device=dev)
-        """I_1: contact wanted now, (num_envs, num_ee)."""
-        self.next_indicator = torch.zeros(N, E, dtype=torch.bool, device=dev)
-        """I_2: contact wanted after the next switch, (num_envs, num_ee)."""
-        self.location = torch.zeros(N, E, 3, device=dev)
-        """p_1: contact location of the current goal, world frame, (num_envs, num_ee, 3)."""
-        self.next_location = torch.zeros(N, E, 3, device=dev)
-        """p_2: contact location after the next switch, world frame, (num_envs, num_ee, 3)."""
-
-        self.metrics = {k: torch.zeros(N, device=dev) for k in
-                        ("contact_location_error", "hamming_distance", "goals_reached")}
-        self._loc_count = torch.zeros(N, device=dev)
+        self.delta = p.delta
+        self._init_goal_buffers(E)
         all_envs = torch.ones(N, dtype=torch.bool, device=dev)
         self._sample_plan(all_envs)
 
@@ -192,12 +268,6 @@ class ContactGoalCommand(CommandTerm):
         self.width.copy_(torch.where(m1, self._uniform(p.stance_width, self.width.shape[1]), self.width))
         self.offsets.copy_(torch.where(m3, self._uniform(p.foot_offset, *self.offsets.shape[1:]), self.offsets))
 
-    def _draw_duration(self, mask: torch.Tensor) -> None:
-        lo, hi = self.params.command_duration
-        new = torch.rand(self.num_envs, device=self.device) * (hi - lo) + lo
-        self.duration.copy_(torch.where(mask, new, self.duration))
-        self.time_left_contact.copy_(torch.where(mask, new, self.time_left_contact))
-
     # ---------------------------------------------------------------------------------------
     # Plan
     # ---------------------------------------------------------------------------------------
@@ -223,24 +293,6 @@ class ContactGoalCommand(CommandTerm):
         self.location.copy_(foothold_positions(land1, *args))
         self.next_location.copy_(foothold_positions(land2, *args))
 
-    @property
-    def phases(self) -> dict[str, torch.Tensor]:
-        """Reach / hold / detach masks, (num_envs, num_ee) bool each."""
-        return contact_phases(self.indicator, self.time_left_contact, self.params.delta)
-
-    @property
-    def command(self) -> torch.Tensor:
-        """(num_envs, num_ee, 8): I_1, I_2, p_1 (world), p_2 (world)."""
-        return torch.cat([self.indicator[..., None].float(), self.next_indicator[..., None].float(),
-                          self.location, self.next_location], dim=-1)
-
-    def locations_b(self) -> tuple[torch.Tensor, torch.Tensor]:
-        """p_1 and p_2 relative to the base, in the base frame, (num_envs, num_ee, 3) each."""
-        robot = self.env.robot
-        q = robot.root_quat_w[:, None, :].expand(-1, robot.num_ee, -1)
-        base = robot.root_pos_w[:, None, :]
-        return quat_apply_inverse(q, self.location - base), quat_apply_inverse(q, self.next_location - base)
-
     # ---------------------------------------------------------------------------------------
     # Manager hooks
     # ---------------------------------------------------------------------------------------
@@ -265,7 +317,7 @@ class ContactGoalCommand(CommandTerm):
         self.metrics["goals_reached"] += self.goal_reached
         self.overdue.copy_(torch.where(due & ~advance, self.overdue + dt, torch.zeros_like(self.overdue)))
         self.row += advance.long()
-        self._draw_duration(advance)
+        self._draw_duration(advance, p.command_duration)
         if p.switch_gait:
             self.time_left.sub_(dt)
             expired = self.time_left <= 0.0
@@ -274,10 +326,7 @@ class ContactGoalCommand(CommandTerm):
         self._refresh()
 
     def reset(self, env_mask: torch.Tensor) -> None:
-        for v in self.metrics.values():
-            v.masked_fill_(env_mask, 0.0)
-        self._loc_count.masked_fill_(env_mask, 0.0)
-        self._steps.masked_fill_(env_mask, 0.0)
+        self._reset_metrics(env_mask)
         if self.params.resample_plan_on_reset:
             self._sample_plan(env_mask)
         robot = self.env.robot
@@ -286,42 +335,9 @@ class ContactGoalCommand(CommandTerm):
         self.theta0.copy_(torch.where(env_mask, yaw_from_quat(robot.root_quat_w), self.theta0))
         self.row.masked_fill_(env_mask, 0)
         self.overdue.masked_fill_(env_mask, 0.0)
-        self.goal_reached.masked_fill_(env_mask, 0.0)
-        self._draw_duration(env_mask)
+        self._draw_duration(env_mask, self.params.command_duration)
         self._draw_time(env_mask)
         self._refresh()
 
-    def _update_metrics(self) -> None:
-        robot = self.env.robot
-        contact = robot.ee_contact
-        both = self.indicator & contact
-        err = (self.location - robot.ee_pos_w).norm(dim=-1)
-        self.metrics["contact_location_error"] += (err * both).sum(dim=1)
-        self._loc_count += both.float().sum(dim=1)
-        self.metrics["hamming_distance"] += (self.indicator != contact).float().mean(dim=1)
-
-    def episode_metrics(self) -> dict[str, torch.Tensor]:
-        steps = self._steps.clamp(min=1)
-        return {
-            "contact_location_error": self.metrics["contact_location_error"] / self._loc_count.clamp(min=1),
-            "hamming_distance": self.metrics["hamming_distance"] / steps,
-            "goals_reached": self.metrics["goals_reached"].clone(),
-        }
-
     def _resample(self, env_mask: torch.Tensor) -> None:
         self._sample_gait(env_mask)
-
-    # ---------------------------------------------------------------------------------------
-
-    PHASE_COLOURS = {"hold": (0.1, 0.8, 0.2, 0.9), "reach": (1.0, 0.8, 0.0, 0.9), "detach": (0.2, 0.4, 1.0, 0.9)}
-
-    def debug_markers(self, env_id: int) -> list[tuple[list[float], float, tuple[float, ...]]]:
-        """(position, radius, rgba) of env ``env_id``'s goals: p_1 coloured by phase, p_2 faint."""
-        phases = {k: v[env_id].tolist() for k, v in self.phases.items()}
-        p1, p2 = self.location[env_id].tolist(), self.next_location[env_id].tolist()
-        out = []
-        for e in range(len(p1)):
-            phase = next(k for k in ("hold", "reach", "detach") if phases[k][e])
-            out.append((p1[e], 0.03, self.PHASE_COLOURS[phase]))
-            out.append((p2[e], 0.015, (0.8, 0.8, 0.8, 0.5)))
-        return out

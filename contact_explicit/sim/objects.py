@@ -1,0 +1,185 @@
+"""Manipulated objects: configuration, MJCF bodies, surface geometry (trimesh) and batched views.
+
+An object is a free rigid body of one primitive shape. Its geometry also exists as a trimesh
+mesh in the object frame, from which contact locations are computed: a ray from a point inside
+the object along a direction meets the surface, and the contact location is that point moved
+``offset`` along the surface normal. The same code serves every shape, and a mesh object only
+needs its trimesh.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+import torch
+import trimesh
+
+from contact_explicit.utils.config import ConfigError
+
+#: Number of size values each shape takes, and their meaning.
+SHAPES = {
+    "cuboid": (3, "full extents x, y, z (m)"),
+    "cylinder": (2, "radius and height (m), axis along z"),
+    "sphere": (1, "radius (m)"),
+}
+
+
+@dataclass
+class ObjectCfg:
+    """A free rigid object resting in the scene."""
+
+    shape: str = "cuboid"
+    """Primitive shape: cuboid, cylinder or sphere."""
+    size: list[float] = field(default_factory=lambda: [0.2, 0.2, 0.23])
+    """Shape dimensions: cuboid full extents; cylinder radius, height; sphere radius (m)."""
+    mass: float = 0.6
+    """Mass (kg)."""
+    friction: list[float] = field(default_factory=lambda: [2.0, 0.005, 0.0001])
+    """Sliding, torsional and rolling friction."""
+    pos: list[float] = field(default_factory=lambda: [0.4, 0.0, 0.9])
+    """Rest position of the object's centre, world frame (m)."""
+    rgba: list[float] = field(default_factory=lambda: [0.85, 0.45, 0.15, 1.0])
+    """Colour."""
+
+    def __post_init__(self) -> None:
+        if self.shape not in SHAPES:
+            raise ConfigError(f"unknown object shape '{self.shape}'; valid: {', '.join(SHAPES)}")
+        n, meaning = SHAPES[self.shape]
+        if len(self.size) != n or any(not isinstance(v, (int, float)) or v <= 0 for v in self.size):
+            raise ConfigError(f"object shape '{self.shape}' needs size = {n} positive values ({meaning}), got {self.size}")
+        if self.mass <= 0:
+            raise ConfigError(f"object mass must be positive, got {self.mass}")
+        if len(self.pos) != 3:
+            raise ConfigError(f"object pos needs 3 values, got {self.pos}")
+
+    @property
+    def half_height(self) -> float:
+        """Distance from the centre to the bottom when resting upright (m)."""
+        return {"cuboid": self.size[2] / 2, "cylinder": self.size[1] / 2, "sphere": self.size[0]}[self.shape]
+
+
+@dataclass
+class TableCfg:
+    """A static table (a box) the object rests on."""
+
+    pos: list[float] = field(default_factory=lambda: [0.45, 0.0, 0.39])
+    """Centre of the table box, world frame (m)."""
+    size: list[float] = field(default_factory=lambda: [0.25, 0.4, 0.39])
+    """Half-extents (m)."""
+    friction: list[float] = field(default_factory=lambda: [0.8, 0.005, 0.0001])
+    """Friction of the table top."""
+
+    @property
+    def top(self) -> float:
+        """Height of the table top (m)."""
+        return self.pos[2] + self.size[2]
+
+
+def add_object(spec: mujoco.MjSpec, name: str, cfg: ObjectCfg) -> None:
+    """Add ``cfg`` to ``spec`` as body ``name`` with free joint ``name`` and geom ``name``."""
+    body = spec.worldbody.add_body(name=name, pos=cfg.pos)
+    body.add_freejoint(name=name)
+    kind = {"cuboid": mujoco.mjtGeom.mjGEOM_BOX, "cylinder": mujoco.mjtGeom.mjGEOM_CYLINDER,
+            "sphere": mujoco.mjtGeom.mjGEOM_SPHERE}[cfg.shape]
+    size = {"cuboid": [s / 2 for s in cfg.size], "cylinder": [cfg.size[0], cfg.size[1] / 2, 0],
+            "sphere": [cfg.size[0], 0, 0]}[cfg.shape]
+    # contype/conaffinity 1/1: collides with the world and with the robot (robot geoms are 1/0).
+    body.add_geom(name=name, type=kind, size=size, mass=cfg.mass, friction=cfg.friction, contype=1, conaffinity=1,
+                  condim=4, rgba=cfg.rgba)
+
+
+def add_table(spec: mujoco.MjSpec, cfg: TableCfg) -> None:
+    spec.worldbody.add_geom(name="table", type=mujoco.mjtGeom.mjGEOM_BOX, pos=cfg.pos, size=cfg.size,
+                            friction=cfg.friction, contype=1, conaffinity=1, rgba=[0.55, 0.4, 0.3, 1.0])
+
+
+# Geometry ---------------------------------------------------------------------------------
+
+
+def object_mesh(cfg: ObjectCfg) -> trimesh.Trimesh:
+    """The object's surface as a mesh in its own frame (centre at the origin)."""
+    if cfg.shape == "cuboid":
+        return trimesh.creation.box(extents=cfg.size)
+    if cfg.shape == "cylinder":
+        return trimesh.creation.cylinder(radius=cfg.size[0], height=cfg.size[1], sections=64)
+    return trimesh.creation.icosphere(subdivisions=4, radius=cfg.size[0])
+
+
+def ray_surface(mesh: trimesh.Trimesh, origins: np.ndarray, directions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """First surface hit of rays (origins, directions: (n, 3)) and the face normals there, (n, 3) each.
+
+    Moller-Trumbore over all triangles (meshes here are small; this runs once at start-up, and
+    it avoids trimesh's optional rtree dependency).
+    """
+    tri = mesh.triangles                                   # (T, 3, 3)
+    d = directions / np.linalg.norm(directions, axis=1, keepdims=True)
+    e1, e2 = tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]  # (T, 3)
+    p = np.cross(d[:, None, :], e2[None])                   # (n, T, 3)
+    det = np.einsum("ntk,tk->nt", p, e1)
+    ok = np.abs(det) > 1e-12
+    inv = np.where(ok, 1.0 / np.where(ok, det, 1.0), 0.0)
+    s = origins[:, None, :] - tri[None, :, 0]
+    u = np.einsum("ntk,ntk->nt", s, p) * inv
+    q = np.cross(s, e1[None])
+    v = np.einsum("nk,ntk->nt", d, q) * inv
+    t = np.einsum("tk,ntk->nt", e2, q) * inv
+    hit = ok & (u >= -1e-9) & (v >= -1e-9) & (u + v <= 1 + 1e-9) & (t > 1e-9)
+    t = np.where(hit, t, np.inf)
+    first = t.argmin(axis=1)
+    if not np.isfinite(t[np.arange(len(d)), first]).all():
+        raise ValueError("a ray from inside the object did not meet its surface")
+    points = origins + d * t[np.arange(len(d)), first][:, None]
+    return points, mesh.face_normals[first]
+
+
+def contact_locations(cfg: ObjectCfg, origins: np.ndarray, directions: np.ndarray, offset: float) -> np.ndarray:
+    """Contact locations in the object frame, ``offset`` outside the surface, (n, 3)."""
+    points, normals = ray_surface(object_mesh(cfg), np.asarray(origins, float), np.asarray(directions, float))
+    return points + offset * normals
+
+
+# Batched view -----------------------------------------------------------------------------
+
+
+class RigidObject:
+    """Batched state views of one free object, shapes ``(num_envs, ...)``."""
+
+    def __init__(self, name: str, cfg: ObjectCfg, sim):
+        mjm = sim.mj_model
+        self.name, self.cfg, self.sim = name, cfg, sim
+        jid = mujoco.mj_name2id(mjm, mujoco.mjtObj.mjOBJ_JOINT, name)
+        self._q = int(mjm.jnt_qposadr[jid])
+        self._v = int(mjm.jnt_dofadr[jid])
+        self.geom_id = mujoco.mj_name2id(mjm, mujoco.mjtObj.mjOBJ_GEOM, name)
+        self.default_pos = torch.tensor(cfg.pos, dtype=torch.float32, device=sim.device)
+        self.default_quat = torch.tensor([1.0, 0.0, 0.0, 0.0], device=sim.device)
+
+    @property
+    def pos_w(self) -> torch.Tensor:
+        """Centre position, (num_envs, 3)."""
+        return self.sim.qpos[:, self._q:self._q + 3]
+
+    @property
+    def quat_w(self) -> torch.Tensor:
+        """Orientation (w, x, y, z), (num_envs, 4)."""
+        return self.sim.qpos[:, self._q + 3:self._q + 7]
+
+    @property
+    def lin_vel_w(self) -> torch.Tensor:
+        """Linear velocity, world frame, (num_envs, 3)."""
+        return self.sim.qvel[:, self._v:self._v + 3]
+
+    @property
+    def ang_vel_b(self) -> torch.Tensor:
+        """Angular velocity, object frame, (num_envs, 3)."""
+        return self.sim.qvel[:, self._v + 3:self._v + 6]
+
+    def write_state(self, mask: torch.Tensor, pos: torch.Tensor, quat: torch.Tensor) -> None:
+        """Place the object at rest at (pos, quat) where ``mask`` (num_envs,) is set."""
+        m = mask[:, None]
+        q, v = self._q, self._v
+        self.sim.qpos[:, q:q + 3] = torch.where(m, pos, self.pos_w)
+        self.sim.qpos[:, q + 3:q + 7] = torch.where(m, quat, self.quat_w)
+        self.sim.qvel[:, v:v + 6] = torch.where(m, torch.zeros_like(self.sim.qvel[:, v:v + 6]), self.sim.qvel[:, v:v + 6])
