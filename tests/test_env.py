@@ -82,10 +82,8 @@ def test_episode_statistics_are_logged_each_window(velocity_env):
 
 
 def test_missing_policy_group_and_bad_sizes():
-    with pytest.raises(ConfigError, match="observations.critic: expected a mapping for ObservationGroupCfg, got NoneType"):
-        small_task(overrides=("env.observations.critic=null",))
-    task = small_task()
-    del task.env.observations["critic"]
+    task = small_task(overrides=("env.observations.critic=null",))  # null removes the group
+    assert "critic" not in task.env.observations
     with pytest.raises(ConfigError, match="must define group 'critic'; defined: policy"):
         make_env(task, device="cpu", verbose=False)
     with pytest.raises(ConfigError, match="num_envs must be an integer >= 1, got 0"):

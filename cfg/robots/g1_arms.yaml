@@ -9,36 +9,42 @@
 #   shoulder pitch/roll/yaw, elbow, wrist roll (25 N m class): 0.0036 kg m^2 -> kp 14.21, kd 0.452
 #   wrist pitch/yaw (5 N m class, higher reduction):          0.0042 kg m^2 -> kp 16.58, kd 0.528
 # These soft arm gains do not hold the arms against gravity without the policy: under PD alone
-# the arms sag by @SAG@ rad at the shoulder (hands drop ~@DROP@ m).
+# the arms sag by 0.14 rad at the shoulder and the elbows open 0.10 rad
+# (hands drop ~7 cm, to ~0.79 m).
 #
-# Contact / constraint budget: see g1.yaml (same robot; the box and table add their own contacts).
+# Contact / constraint budget: as g1.yaml (standing 8 contacts / 32 rows; over 64 rows once fallen);
+# the box and the table add their own.
 name: g1_arms
 mjcf: g1/g1.xml
 base_body: pelvis
-init_pos: [0.0, 0.0, 0.82]
+init_pos: [0.0, 0.0, 0.81]
 init_quat: [1.0, 0.0, 0.0, 0.0]
 default_joint_pos:
   ".*_hip_pitch_joint": -0.15
   ".*_knee_joint": 0.35
   ".*_ankle_pitch_joint": -0.2
-  # arms held in front for manipulation: hands ~@HANDX@ m ahead of the pelvis at ~@HANDZ@ m height,
-  # @HANDY@ m apart (a 0.2 m box fits between them)
+  # arms held in front for manipulation: hand centres 0.28 m ahead of the pelvis at
+  # 0.85 m height, 0.28 m apart (r 0.035 spheres: a 0.2 m box fits between them)
   ".*_shoulder_pitch_joint": -0.3
   ".*_elbow_joint": 0.9
 actuators:
-  # legs and waist: stiff fixed PD holding the default pose
+  # legs and waist: stiff fixed PD holding the default pose (stiffer than g1.yaml, which the
+  # PD stand already needs, see there; kd capped by explicit-Euler stability of the light ankle)
   - joints: ".*_hip_(pitch|roll|yaw)_joint"
-    kp: 200.0
-    kd: 5.0
-  - joints: ".*_knee_joint"
-    kp: 250.0
+    kp: 300.0
     kd: 6.0
-  - joints: ".*_ankle_(pitch|roll)_joint"
-    kp: 80.0
-    kd: 3.0
+  - joints: ".*_knee_joint"
+    kp: 400.0
+    kd: 8.0
+  - joints: ".*_ankle_pitch_joint"
+    kp: 400.0
+    kd: 2.0
+  - joints: ".*_ankle_roll_joint"
+    kp: 150.0
+    kd: 2.0
   - joints: "waist_.*_joint"
-    kp: 200.0
-    kd: 5.0
+    kp: 300.0
+    kd: 6.0
   # arms: armature * omega^2, 2 * armature * omega
   - joints: ".*_(shoulder_(pitch|roll|yaw)|elbow|wrist_roll)_joint"
     kp: 14.212

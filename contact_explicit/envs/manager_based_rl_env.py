@@ -76,6 +76,9 @@ class ManagerBasedRlEnv(VecEnv):
         self.scene = build_scene(cfg.scene)
         self.sim = Simulation(self.scene.model, cfg.sim, cfg.num_envs, device)
         self.robot = Articulation(self.scene, self.sim)
+        # Actuators no action term drives (e.g. a humanoid's legs during manipulation) hold the
+        # default pose through their PD.
+        self.sim.ctrl_target[:, self.robot.actuator_ids] = self.robot.default_joint_pos[self.robot.actuated_joints]
         self.objects = {name: RigidObject(name, obj, self.sim) for name, obj in cfg.scene.objects.items()}
         """Free objects by name."""
         self.num_envs = cfg.num_envs

@@ -8,6 +8,7 @@ from contact_explicit.mdp.commands import *  # noqa: F401,F403
 from contact_explicit.mdp.contact import *  # noqa: F401,F403
 from contact_explicit.mdp.curriculum import *  # noqa: F401,F403
 from contact_explicit.mdp.events import *  # noqa: F401,F403
+from contact_explicit.mdp.manipulation import *  # noqa: F401,F403
 from contact_explicit.mdp.observations import *  # noqa: F401,F403
 from contact_explicit.mdp.rewards import *  # noqa: F401,F403
 from contact_explicit.mdp.terminations import *  # noqa: F401,F403

@@ -30,14 +30,15 @@ def base_height(env: "ManagerBasedRlEnv") -> torch.Tensor:
     return env.robot.root_pos_w[:, 2:3]
 
 
-def joint_pos_rel(env: "ManagerBasedRlEnv") -> torch.Tensor:
-    """Joint positions relative to the default pose, (num_envs, num_joints)."""
-    return env.robot.joint_pos - env.robot.default_joint_pos
+def joint_pos_rel(env: "ManagerBasedRlEnv", joints: str = ".*") -> torch.Tensor:
+    """Positions of the joints matching ``joints`` relative to the default pose, (num_envs, num_selected)."""
+    idx = env.robot.joint_index(joints)
+    return env.robot.joint_pos[:, idx] - env.robot.default_joint_pos[idx]
 
 
-def joint_vel(env: "ManagerBasedRlEnv") -> torch.Tensor:
-    """Joint velocities, (num_envs, num_joints)."""
-    return env.robot.joint_vel
+def joint_vel(env: "ManagerBasedRlEnv", joints: str = ".*") -> torch.Tensor:
+    """Velocities of the joints matching ``joints``, (num_envs, num_selected)."""
+    return env.robot.joint_vel[:, env.robot.joint_index(joints)]
 
 
 def last_action(env: "ManagerBasedRlEnv") -> torch.Tensor:

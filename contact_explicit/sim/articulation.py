@@ -92,6 +92,13 @@ class Articulation:
         self._ee_force = torch.tensor(ee_sensor.force_adr, device=device)[:, None] + torch.arange(3, device=device)
         self.gravity_dir_w = torch.tensor([0.0, 0.0, -1.0], device=device).expand(sim.num_envs, 3)
 
+    def joint_index(self, pattern: str) -> slice | torch.Tensor:
+        """Index (slice or device tensor, cached) of the joints matching ``pattern``, for the step path."""
+        cache = self.__dict__.setdefault("_joint_index_cache", {})
+        if pattern not in cache:
+            cache[pattern] = _index(self.find_joints(pattern), self.sim.device)
+        return cache[pattern]
+
     def find_joints(self, pattern: str) -> list[int]:
         """Indices of the joints whose names fully match ``pattern``; an empty match is an error."""
         ids = [i for i, n in enumerate(self.joint_names) if re.fullmatch(pattern, n)]

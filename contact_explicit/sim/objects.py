@@ -57,7 +57,11 @@ class ObjectCfg:
     @property
     def half_height(self) -> float:
         """Distance from the centre to the bottom when resting upright (m)."""
-        return {"cuboid": self.size[2] / 2, "cylinder": self.size[1] / 2, "sphere": self.size[0]}[self.shape]
+        if self.shape == "cuboid":
+            return self.size[2] / 2
+        if self.shape == "cylinder":
+            return self.size[1] / 2
+        return self.size[0]
 
 
 @dataclass
@@ -81,10 +85,12 @@ def add_object(spec: mujoco.MjSpec, name: str, cfg: ObjectCfg) -> None:
     """Add ``cfg`` to ``spec`` as body ``name`` with free joint ``name`` and geom ``name``."""
     body = spec.worldbody.add_body(name=name, pos=cfg.pos)
     body.add_freejoint(name=name)
-    kind = {"cuboid": mujoco.mjtGeom.mjGEOM_BOX, "cylinder": mujoco.mjtGeom.mjGEOM_CYLINDER,
-            "sphere": mujoco.mjtGeom.mjGEOM_SPHERE}[cfg.shape]
-    size = {"cuboid": [s / 2 for s in cfg.size], "cylinder": [cfg.size[0], cfg.size[1] / 2, 0],
-            "sphere": [cfg.size[0], 0, 0]}[cfg.shape]
+    if cfg.shape == "cuboid":
+        kind, size = mujoco.mjtGeom.mjGEOM_BOX, [s / 2 for s in cfg.size]
+    elif cfg.shape == "cylinder":
+        kind, size = mujoco.mjtGeom.mjGEOM_CYLINDER, [cfg.size[0], cfg.size[1] / 2, 0.0]
+    else:
+        kind, size = mujoco.mjtGeom.mjGEOM_SPHERE, [cfg.size[0], 0.0, 0.0]
     # contype/conaffinity 1/1: collides with the world and with the robot (robot geoms are 1/0).
     body.add_geom(name=name, type=kind, size=size, mass=cfg.mass, friction=cfg.friction, contype=1, conaffinity=1,
                   condim=4, rgba=cfg.rgba)

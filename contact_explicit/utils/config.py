@@ -1,8 +1,9 @@
 """Typed configuration: dataclasses filled from YAML with strict key and type checking.
 
 Every task's settings live in YAML under ``cfg/``. A YAML file may name a ``base:`` file
-whose contents it extends (deep merge; a key set to ``null`` in the child deletes nothing, it
-sets the value to None). Dotted CLI overrides (``env.sim.dt=0.004``) are applied to the raw
+whose contents it extends (deep merge). In a mapping of configs (terms, observation groups,
+objects) an entry set to ``null`` is removed; elsewhere ``null`` is the value None. Dotted CLI
+overrides (``env.sim.dt=0.004``) are applied to the raw
 mapping before validation, so a typo in an override is reported exactly like a typo in YAML.
 """
 
@@ -183,7 +184,10 @@ def _convert(value: Any, tp: Any, where: str) -> Any:
             raise ConfigError(f"{where}: expected a mapping, got {type(value).__name__} {value!r}")
         args = get_args(tp)
         val_tp = args[1] if args else Any
-        return {k: _convert(v, val_tp, f"{where}.{k}") for k, v in value.items()}
+        # In a mapping of configs (terms, groups, objects) a null entry removes that entry, so a
+        # child YAML or an override (env.rewards.feet_air_time=null) can drop what a base defined.
+        drop_none = dataclasses.is_dataclass(val_tp)
+        return {k: _convert(v, val_tp, f"{where}.{k}") for k, v in value.items() if not (drop_none and v is None)}
     if origin is collections_abc_callable or tp is Callable:
         return resolve_callable(value, where)
     if tp is float:

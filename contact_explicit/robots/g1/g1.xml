@@ -42,7 +42,7 @@
            88 N m 0.010, 139 N m 0.025, 50 N m 0.0072, 25 N m 0.0036, 5 N m (wrist) 0.0042 kg m^2 -->
       <default class="hip_pitch">
         <joint axis="0 1 0" range="-2.53 2.88" actuatorfrcrange="-88 88" armature="0.010"/>
-        <position kp="100" kv="2.5" forcerange="-88 88"/>
+        <position kp="150" kv="5" forcerange="-88 88"/>
       </default>
       <default class="hip_roll">
         <!-- range is side-dependent: set per joint (left -0.52..2.97, right -2.97..0.52) -->
@@ -55,27 +55,27 @@
       </default>
       <default class="knee">
         <joint axis="0 1 0" range="-0.087 2.88" actuatorfrcrange="-139 139" armature="0.025"/>
-        <position kp="150" kv="4" forcerange="-139 139"/>
+        <position kp="300" kv="6" forcerange="-139 139"/>
       </default>
       <default class="ankle_pitch">
         <joint axis="0 1 0" range="-0.87 0.52" actuatorfrcrange="-50 50" armature="0.0072"/>
-        <position kp="40" kv="2" forcerange="-50 50"/>
+        <position kp="300" kv="2" forcerange="-50 50"/>
       </default>
       <default class="ankle_roll">
         <joint axis="1 0 0" range="-0.26 0.26" actuatorfrcrange="-50 50" armature="0.0072"/>
-        <position kp="40" kv="2" forcerange="-50 50"/>
+        <position kp="80" kv="2" forcerange="-50 50"/>
       </default>
       <default class="waist_yaw">
         <joint axis="0 0 1" range="-2.618 2.618" actuatorfrcrange="-88 88" armature="0.010"/>
-        <position kp="100" kv="2.5" forcerange="-88 88"/>
+        <position kp="150" kv="4" forcerange="-88 88"/>
       </default>
       <default class="waist_roll">
         <joint axis="1 0 0" range="-0.52 0.52" actuatorfrcrange="-50 50" armature="0.0072"/>
-        <position kp="100" kv="2.5" forcerange="-50 50"/>
+        <position kp="150" kv="4" forcerange="-50 50"/>
       </default>
       <default class="waist_pitch">
         <joint axis="0 1 0" range="-0.52 0.52" actuatorfrcrange="-50 50" armature="0.0072"/>
-        <position kp="100" kv="2.5" forcerange="-50 50"/>
+        <position kp="150" kv="4" forcerange="-50 50"/>
       </default>
       <!-- arm ranges other than wrist pitch/yaw are not in the notes: estimates -->
       <default class="shoulder_pitch">

@@ -1,0 +1,139 @@
+# The paper's bimanual manipulation: a G1-class humanoid reposes (lift and track poses in the air)
+# or reorients (turn by 45 degree pushes on the table) a box with both hands. One policy, both tasks.
+name: Humanoid-Bimanual
+description: G1-class humanoid reposes and reorients a box with both hands (one policy, both tasks)
+seed: 42
+
+env:
+  num_envs: 4096
+  episode_length_s: 20.0
+  log_interval: 24
+  scene:
+    robot: g1_arms
+    terrain: {type: plane, friction: [1.0, 0.005, 0.0001]}
+    table: {pos: [0.5, 0.0, 0.34], size: [0.2, 0.35, 0.34], friction: [0.8, 0.005, 0.0001]}
+    objects:
+      # Rest pose: the box stands on the table top (0.68 m), centre 0.115 m above it.
+      object: {shape: cuboid, size: [0.2, 0.2, 0.23], mass: 0.6, friction: [2.0, 0.005, 0.0001], pos: [0.4, 0.0, 0.795]}
+  sim: {dt: 0.005, decimation: 4, iterations: 10, ls_iterations: 20}
+
+  actions:
+    arms:
+      func: JointPositionAction
+      # Only the 14 arm joints; legs and waist hold the default pose by PD (the authors' setting).
+      params: {joints: ".*_(shoulder_(pitch|roll|yaw)|elbow|wrist_(roll|pitch|yaw))_joint", scale: 0.35,
+               use_default_offset: true, ema_alpha: 0.3}
+
+  commands:
+    object_pose:
+      func: BimanualObjectCommand
+      params:
+        object_name: object
+        tasks: [repose, reorient]
+        command_duration: [1.0, 1.5]
+        delta: 0.3
+        contact_offset: 0.005
+        pos_range: {x: [0.0, 0.1], y: [-0.15, 0.15], z: [0.05, 0.25]}
+        rot_range: {roll: [-0.6, 0.6], pitch: [-0.6, 0.6], yaw: [-0.6, 0.6]}
+        reorient_angle: 0.785398
+        pos_threshold: 0.05
+        rot_threshold: 0.2
+        max_overdue_s: 2.0
+
+  observations:
+    policy:
+      enable_corruption: true
+      terms:
+        arm_joint_pos: {func: joint_pos_rel, params: {joints: ".*_(shoulder|elbow|wrist).*_joint"},
+                        noise: {type: uniform, low: -0.01, high: 0.01}}
+        arm_joint_vel: {func: joint_vel, params: {joints: ".*_(shoulder|elbow|wrist).*_joint"}, scale: 0.05,
+                        noise: {type: uniform, low: -1.0, high: 1.0}}
+        object_pos: {func: object_pos_b, params: {object_name: object}}
+        object_quat: {func: object_quat_b, params: {object_name: object}}
+        object_lin_vel: {func: object_lin_vel_b, params: {object_name: object}}
+        object_ang_vel: {func: object_ang_vel_b, params: {object_name: object}, scale: 0.25}
+        contact_indicators: {func: contact_indicators, params: {command_name: object_pose}}
+        contact_locations: {func: contact_locations_b, params: {command_name: object_pose}}
+        time_left: {func: contact_time_left, params: {command_name: object_pose}}
+        contact_error: {func: contact_goal_error_b, params: {command_name: object_pose}}
+        goal_delta: {func: object_goal_delta, params: {command_name: object_pose}}
+        actions: {func: last_action}
+    critic:
+      terms:
+        arm_joint_pos: {func: joint_pos_rel, params: {joints: ".*_(shoulder|elbow|wrist).*_joint"}}
+        arm_joint_vel: {func: joint_vel, params: {joints: ".*_(shoulder|elbow|wrist).*_joint"}, scale: 0.05}
+        object_pos: {func: object_pos_b, params: {object_name: object}}
+        object_quat: {func: object_quat_b, params: {object_name: object}}
+        object_lin_vel: {func: object_lin_vel_b, params: {object_name: object}}
+        object_ang_vel: {func: object_ang_vel_b, params: {object_name: object}, scale: 0.25}
+        contact_indicators: {func: contact_indicators, params: {command_name: object_pose}}
+        contact_locations: {func: contact_locations_b, params: {command_name: object_pose}}
+        time_left: {func: contact_time_left, params: {command_name: object_pose}}
+        contact_error: {func: contact_goal_error_b, params: {command_name: object_pose}}
+        goal_delta: {func: object_goal_delta, params: {command_name: object_pose}}
+        actions: {func: last_action}
+        hand_contact: {func: ee_contact}
+        base_height: {func: base_height}
+
+  rewards:
+    # The paper's pose reward (its constants are ours: the paper leaves them open).
+    object_pose: {func: object_pose_tracking, weight: 1.0,
+                  params: {command_name: object_pose, c_pos: 0.02, eps_pos: 0.02, c_rot: 0.1, eps_rot: 0.1}}
+    reach: {func: contact_reach, weight: 1.0, params: {command_name: object_pose, sigma: 0.2}}
+    hold: {func: contact_hold, weight: 1.0, params: {command_name: object_pose, sigma: 0.2, alpha_hold: 1.0}}
+    detach: {func: contact_detach, weight: 1.0, params: {command_name: object_pose}}
+    goal_bonus: {func: contact_goal_reached, weight: 10.0, params: {command_name: object_pose}}
+    joint_vel: {func: joint_vel_l2, weight: -1.0e-3}
+    joint_acc: {func: joint_acc_l2, weight: -2.5e-7}
+    joint_torques: {func: joint_torques_l2, weight: -1.0e-4}
+    action_rate: {func: action_rate_l2, weight: -0.01}
+    impact: {func: ee_impact_force, weight: -0.01, params: {threshold: 50.0}}
+    termination: {func: is_terminated, weight: -100.0}
+
+  terminations:
+    time_out: {func: time_out, time_out: true}
+    object_dropped: {func: object_dropped, params: {object_name: object, minimum_height: 0.58}}
+    robot_fell: {func: root_height_below, params: {minimum_height: 0.5}}
+
+  events:
+    object_friction: {func: randomize_friction, mode: startup, params: {friction_range: [1.5, 2.5], geoms: object}}
+    motor_strength: {func: randomize_actuator_gains, mode: startup,
+                     params: {kp_scale_range: [0.9, 1.1], kd_scale_range: [0.9, 1.1]}}
+
+agent:
+  num_steps_per_env: 24
+  max_iterations: 2000
+  save_interval: 100
+  obs_groups: {actor: [policy], critic: [critic]}
+  algorithm:
+    learning_rate: 1.0e-3
+    schedule: adaptive
+    desired_kl: 0.01
+    num_learning_epochs: 5
+    num_mini_batches: 4
+    clip_param: 0.2
+    gamma: 0.99
+    lam: 0.95
+    value_loss_coef: 1.0
+    use_clipped_value_loss: true
+    entropy_coef: 0.01
+    entropy_coef_final: 0.001
+    entropy_decay_updates: 1500
+    max_grad_norm: 1.0
+  actor:
+    class_name: RNNModel
+    rnn_type: gru
+    rnn_hidden_dim: 256
+    rnn_num_layers: 1
+    hidden_dims: [512, 256, 128]
+    activation: elu
+    obs_normalization: true
+    distribution_cfg: {class_name: GaussianDistribution, init_std: 1.0, std_type: scalar}
+  critic:
+    class_name: RNNModel
+    rnn_type: gru
+    rnn_hidden_dim: 256
+    rnn_num_layers: 1
+    hidden_dims: [512, 256, 128]
+    activation: elu
+    obs_normalization: true

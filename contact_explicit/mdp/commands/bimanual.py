@@ -1,0 +1,285 @@
+"""Bimanual object command: object-pose goals plus the hands' contact goals on the object.
+
+Two tasks, drawn per environment:
+
+* ``repose``: after an approach command (hands in the air, reaching for the object), both hands
+  hold two opposite faces for the rest of the episode while the object tracks target poses in
+  the air; a new target is drawn whenever the object is within ``pos_threshold`` and
+  ``rot_threshold`` of the current one.
+* ``reorient``: the hands alternate between a detach command and a hold command. Each hold
+  command asks for the object to turn ``reorient_angle`` about the vertical, on the table; the
+  plan moves on to detach once that pose is reached (or the plan is overdue).
+
+Contact locations are fixed points in the object frame (computed from the object's surface
+with trimesh, ``contact_offset`` outside it), so they move with the object. Target poses are
+relative to the object's rest pose: positions offset in the world frame from the rest position,
+orientations as roll-pitch-yaw from the rest orientation.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import torch
+
+from contact_explicit.mdp.commands.contact_goal import ContactGoalBase
+from contact_explicit.sim.objects import contact_locations
+from contact_explicit.utils.config import ConfigError
+from contact_explicit.utils.math import quat_angle_error, quat_apply, quat_from_euler_xyz, quat_mul
+
+TASKS = ("repose", "reorient")
+
+
+@dataclass
+class HandContactCfg:
+    """Where one hand touches the object: a ray from ``origin`` along ``direction`` (object frame)."""
+
+    origin: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])
+    """Start of the ray inside the object (m)."""
+    direction: list[float] = field(default_factory=lambda: [0.0, 1.0, 0.0])
+    """Direction towards the face to touch."""
+
+
+class BimanualObjectCommand(ContactGoalBase):
+    """Object-pose targets and hand contact goals for repose and reorient (see module docstring)."""
+
+    @dataclass
+    class Params:
+        object_name: str = "object"
+        """Scene object to manipulate."""
+        tasks: list[str] = ("repose", "reorient")
+        """Tasks drawn per environment."""
+        task_weights: list[float] | None = None
+        """Relative probability of each task; None is uniform."""
+        command_duration: tuple[float, float] = (1.0, 1.5)
+        """Duration S of each contact command (s)."""
+        delta: float = 0.3
+        """Reach window at the end of an air command (s)."""
+        contact_offset: float = 0.005
+        """Contact locations lie this far outside the surface (m)."""
+        repose_contacts: list[HandContactCfg] = field(default_factory=lambda: [
+            HandContactCfg(direction=[0.0, 1.0, 0.0]), HandContactCfg(direction=[0.0, -1.0, 0.0])])
+        """Per hand (robot end-effector order): contact ray for repose (two opposite faces)."""
+        reorient_contacts: list[HandContactCfg] = field(default_factory=lambda: [
+            HandContactCfg(origin=[-0.05, 0.0, 0.0], direction=[0.0, 1.0, 0.0]),
+            HandContactCfg(origin=[0.05, 0.0, 0.0], direction=[0.0, -1.0, 0.0])])
+        """Per hand: contact ray for reorient (off-centre on opposite faces, to apply a yaw couple)."""
+        pos_range: dict[str, tuple[float, float]] = field(default_factory=lambda: {
+            "x": (0.0, 0.1), "y": (-0.15, 0.15), "z": (0.05, 0.25)})
+        """Repose target position offsets from the rest position (m)."""
+        rot_range: dict[str, tuple[float, float]] = field(default_factory=lambda: {
+            "roll": (-0.6, 0.6), "pitch": (-0.6, 0.6), "yaw": (-0.6, 0.6)})
+        """Repose target roll, pitch, yaw from the rest orientation (rad)."""
+        reorient_angle: float = math.pi / 4
+        """Yaw turn asked by each reorient hold command (rad)."""
+        pos_threshold: float = 0.05
+        """A pose goal is reached within this position error (m) ..."""
+        rot_threshold: float = 0.2
+        """... and this rotation error (rad)."""
+        advance_requires_contact: bool = True
+        """Contact commands advance only when the hands' contacts equal I_1."""
+        max_overdue_s: float = 2.0
+        """A contact command overdue this long advances anyway (no bonus)."""
+
+    def __init__(self, env, cfg, name=""):
+        super().__init__(env, cfg, name)
+        p = self.params
+        self.delta = p.delta
+        if p.object_name not in env.objects:
+            raise ConfigError(f"{name}.params.object_name: unknown object '{p.object_name}'; "
+                              f"scene objects: {', '.join(env.objects) or '(none)'}")
+        for t in p.tasks:
+            if t not in TASKS:
+                raise ConfigError(f"{name}.params.tasks: unknown task '{t}'; valid: {', '.join(TASKS)}")
+        self.object = env.objects[p.object_name]
+        E = env.robot.num_ee
+        for key in ("repose_contacts", "reorient_contacts"):
+            if len(getattr(p, key)) != E:
+                raise ConfigError(f"{name}.params.{key} needs one entry per end-effector "
+                                  f"({', '.join(env.robot.ee_names)}), got {len(getattr(p, key))}")
+        weights = p.task_weights or [1.0] * len(p.tasks)
+        if len(weights) != len(p.tasks) or min(weights) < 0 or sum(weights) <= 0:
+            raise ConfigError(f"{name}.params.task_weights must be {len(p.tasks)} non-negative values, got {weights}")
+        probs = torch.zeros(len(TASKS))
+        for t, w in zip(p.tasks, weights):
+            probs[TASKS.index(t)] = w
+        self._task_probs = probs.to(self.device)
+        # Contact points in the object frame: (num_tasks, num_ee, 3).
+        local = []
+        for key in ("repose_contacts", "reorient_contacts"):
+            rays = getattr(p, key)
+            local.append(contact_locations(self.object.cfg, np.array([r.origin for r in rays]),
+                                           np.array([r.direction for r in rays]), p.contact_offset))
+        self.local_contacts = torch.tensor(np.stack(local), dtype=torch.float32, device=self.device)
+
+        def bounds(ranges, keys):
+            for k in ranges:
+                if k not in keys:
+                    raise ConfigError(f"{name}: unknown range key '{k}'; valid: {', '.join(keys)}")
+            lo = torch.tensor([ranges.get(k, (0.0, 0.0))[0] for k in keys], device=self.device)
+            hi = torch.tensor([ranges.get(k, (0.0, 0.0))[1] for k in keys], device=self.device)
+            return lo, hi
+
+        self._pos_lo, self._pos_hi = bounds(p.pos_range, ("x", "y", "z"))
+        self._rot_lo, self._rot_hi = bounds(p.rot_range, ("roll", "pitch", "yaw"))
+
+        N, dev = self.num_envs, self.device
+        self.task = torch.zeros(N, dtype=torch.long, device=dev)
+        """0 = repose, 1 = reorient, (num_envs,)."""
+        self.row = torch.zeros(N, dtype=torch.long, device=dev)
+        """Contact-command counter since reset, (num_envs,)."""
+        self.overdue = torch.zeros(N, device=dev)
+        self.turns = torch.zeros(N, device=dev)
+        """Reorient: number of turns asked so far, (num_envs,)."""
+        self.target_pos = torch.zeros(N, 3, device=dev)
+        """Object target position, world frame, (num_envs, 3)."""
+        self.target_quat = torch.zeros(N, 4, device=dev)
+        """Object target orientation, (num_envs, 4)."""
+        self.next_target_pos = torch.zeros(N, 3, device=dev)
+        """The target after the current one, (num_envs, 3)."""
+        self.next_target_quat = torch.zeros(N, 4, device=dev)
+        """The target orientation after the current one, (num_envs, 4)."""
+        self._init_goal_buffers(E)
+        self.metrics.update({"object_pos_error": torch.zeros(N, device=dev),
+                             "object_rot_error": torch.zeros(N, device=dev),
+                             "pose_goals_reached": torch.zeros(N, device=dev)})
+
+    # Targets -------------------------------------------------------------------------------
+
+    @property
+    def task_one_hot(self) -> torch.Tensor:
+        """(num_envs, num_tasks) one-hot task id, for the one-hot baseline."""
+        return torch.nn.functional.one_hot(self.task, len(TASKS)).float()
+
+    def _rest(self) -> tuple[torch.Tensor, torch.Tensor]:
+        n = self.num_envs
+        return self.object.default_pos.expand(n, 3), self.object.default_quat.expand(n, 4)
+
+    def _repose_target(self) -> tuple[torch.Tensor, torch.Tensor]:
+        rest_pos, rest_quat = self._rest()
+        dp = torch.rand(self.num_envs, 3, device=self.device) * (self._pos_hi - self._pos_lo) + self._pos_lo
+        rpy = torch.rand(self.num_envs, 3, device=self.device) * (self._rot_hi - self._rot_lo) + self._rot_lo
+        return rest_pos + dp, quat_mul(rest_quat, quat_from_euler_xyz(rpy[:, 0], rpy[:, 1], rpy[:, 2]))
+
+    def _reorient_target(self, turns: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        rest_pos, rest_quat = self._rest()
+        zero = torch.zeros_like(turns)
+        return rest_pos, quat_mul(rest_quat, quat_from_euler_xyz(zero, zero, turns * self.params.reorient_angle))
+
+    def _advance_targets(self, mask: torch.Tensor) -> None:
+        """Make the next target current and draw a new next target where ``mask`` is set."""
+        m = mask[:, None]
+        self.target_pos.copy_(torch.where(m, self.next_target_pos, self.target_pos))
+        self.target_quat.copy_(torch.where(m, self.next_target_quat, self.target_quat))
+        rep_pos, rep_quat = self._repose_target()
+        reo_pos, reo_quat = self._reorient_target(self.turns + 1)
+        is_repose = (self.task == 0)[:, None]
+        self.next_target_pos.copy_(torch.where(m, torch.where(is_repose, rep_pos, reo_pos), self.next_target_pos))
+        self.next_target_quat.copy_(torch.where(m, torch.where(is_repose, rep_quat, reo_quat), self.next_target_quat))
+
+    # Errors --------------------------------------------------------------------------------
+
+    @property
+    def pos_error(self) -> torch.Tensor:
+        """|p_obj - p_target| (m), (num_envs,)."""
+        return (self.object.pos_w - self.target_pos).norm(dim=1)
+
+    @property
+    def rot_error(self) -> torch.Tensor:
+        """Rotation angle between object and target (rad), (num_envs,)."""
+        return quat_angle_error(self.object.quat_w, self.target_quat)
+
+    # Contact plan --------------------------------------------------------------------------
+
+    def _row_indicator(self, row: torch.Tensor) -> torch.Tensor:
+        """Hands wanted in contact at contact-command ``row`` (num_envs,) -> (num_envs, num_ee) bool.
+
+        Repose: row 0 approaches, every later row holds. Reorient: even rows detach, odd rows hold.
+        """
+        hold = torch.where(self.task == 0, row >= 1, torch.remainder(row, 2) == 1)
+        return hold[:, None].expand(-1, self.env.robot.num_ee)
+
+    def _refresh(self) -> None:
+        local = self.local_contacts[self.task]                    # (N, E, 3)
+        q = self.object.quat_w[:, None, :].expand(-1, local.shape[1], -1)
+        world = self.object.pos_w[:, None, :] + quat_apply(q, local)
+        self.location.copy_(world)
+        self.next_location.copy_(world)
+        self.indicator.copy_(self._row_indicator(self.row))
+        self.next_indicator.copy_(self._row_indicator(self.row + 1))
+
+    # Manager hooks -------------------------------------------------------------------------
+
+    def compute(self, dt: float) -> None:
+        p = self.params
+        self._update_metrics()
+        self._steps += 1
+        pose_ok = (self.pos_error < p.pos_threshold) & (self.rot_error < p.rot_threshold)
+        is_repose = self.task == 0
+        holding = self.indicator.all(dim=1)
+
+        # Contact commands: advance when the time is up and the rule holds.
+        self.time_left_contact.sub_(dt)
+        due = self.time_left_contact <= 0.0
+        ok = due
+        if p.advance_requires_contact:
+            ok = ok & (self.env.robot.ee_contact == self.indicator).all(dim=1)
+        # A reorient hold ends only once the turn is done.
+        ok = ok & (is_repose | ~holding | pose_ok)
+        forced = due & (self.overdue >= p.max_overdue_s)
+        advance = ok | forced
+        self.overdue.copy_(torch.where(due & ~advance, self.overdue + dt, torch.zeros_like(self.overdue)))
+
+        # Pose goals: repose moves on whenever reached; reorient when its hold command ends.
+        reached = torch.where(is_repose, pose_ok & holding, ok & holding)
+        self.goal_reached.copy_(reached.float())
+        self.metrics["goals_reached"] += self.goal_reached
+        self.metrics["pose_goals_reached"] += self.goal_reached
+        # Reorient asks for the next turn when a detach command ends and a hold begins.
+        starts_hold = advance & ~is_repose & ~holding
+        self.turns += starts_hold.float()
+        self._advance_targets(torch.where(is_repose, reached, starts_hold))
+        self.row += advance.long()
+        self._draw_duration(advance, p.command_duration)
+        self._refresh()
+
+    def reset(self, env_mask: torch.Tensor) -> None:
+        self._reset_metrics(env_mask)
+        new_task = torch.multinomial(self._task_probs, self.num_envs, replacement=True)
+        self.task.copy_(torch.where(env_mask, new_task, self.task))
+        self.row.masked_fill_(env_mask, 0)
+        self.overdue.masked_fill_(env_mask, 0.0)
+        self.turns.masked_fill_(env_mask, 0.0)
+        # Current target: a repose pose, or (reorient) the rest pose until the first hold.
+        rep_pos, rep_quat = self._repose_target()
+        rest_pos, rest_quat = self._rest()
+        is_repose = (self.task == 0)[:, None]
+        m = env_mask[:, None]
+        self.target_pos.copy_(torch.where(m, torch.where(is_repose, rep_pos, rest_pos), self.target_pos))
+        self.target_quat.copy_(torch.where(m, torch.where(is_repose, rep_quat, rest_quat), self.target_quat))
+        rep_pos, rep_quat = self._repose_target()
+        reo_pos, reo_quat = self._reorient_target(torch.ones(self.num_envs, device=self.device))
+        self.next_target_pos.copy_(torch.where(m, torch.where(is_repose, rep_pos, reo_pos), self.next_target_pos))
+        self.next_target_quat.copy_(torch.where(m, torch.where(is_repose, rep_quat, reo_quat), self.next_target_quat))
+        self._draw_duration(env_mask, self.params.command_duration)
+        self._refresh()
+
+    def _update_metrics(self) -> None:
+        super()._update_metrics()
+        self.metrics["object_pos_error"] += self.pos_error
+        self.metrics["object_rot_error"] += self.rot_error
+
+    def episode_metrics(self) -> dict[str, torch.Tensor]:
+        out = super().episode_metrics()
+        steps = self._steps.clamp(min=1)
+        out["object_pos_error"] = self.metrics["object_pos_error"] / steps
+        out["object_rot_error"] = self.metrics["object_rot_error"] / steps
+        out["pose_goals_reached"] = self.metrics["pose_goals_reached"].clone()
+        return out
+
+    def debug_markers(self, env_id: int):
+        markers = super().debug_markers(env_id)
+        markers.append((self.target_pos[env_id].tolist(), 0.02, (1.0, 0.2, 0.8, 0.8)))
+        return markers

@@ -1,0 +1,152 @@
+"""Bimanual manipulation: object geometry, pose goals and rewards, scenes for every shape."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import torch
+
+from contact_explicit.mdp import manipulation as mterms
+from contact_explicit.rl.runner import make_env
+from contact_explicit.sim import SceneCfg, build_scene
+from contact_explicit.sim.objects import ObjectCfg, TableCfg, contact_locations
+from contact_explicit.utils.config import ConfigError
+from contact_explicit.utils.math import quat_from_euler_xyz, quat_mul
+from tests.conftest import small_task
+
+SHAPES = [("cuboid", [0.2, 0.2, 0.23]), ("cylinder", [0.06, 0.2]), ("sphere", [0.07])]
+
+
+def _surface_distance(shape: str, size: list[float], p: np.ndarray) -> np.ndarray:
+    """Signed distance of points (n, 3) to the exact primitive surface (object frame)."""
+    if shape == "cuboid":
+        q = np.abs(p) - np.array(size) / 2
+        return np.linalg.norm(np.maximum(q, 0), axis=1) + np.minimum(q.max(axis=1), 0)
+    if shape == "cylinder":
+        r, h = size
+        d = np.stack([np.linalg.norm(p[:, :2], axis=1) - r, np.abs(p[:, 2]) - h / 2], axis=1)
+        return np.linalg.norm(np.maximum(d, 0), axis=1) + np.minimum(d.max(axis=1), 0)
+    return np.linalg.norm(p, axis=1) - size[0]
+
+
+@pytest.mark.parametrize("shape,size", SHAPES)
+@pytest.mark.parametrize("offset", [0.0, 0.005])
+def test_contact_points_lie_on_the_surface(shape, size, offset):
+    rng = np.random.default_rng(0)
+    directions = rng.normal(size=(64, 3))
+    origins = rng.uniform(-0.02, 0.02, size=(64, 3))
+    points = contact_locations(ObjectCfg(shape=shape, size=size), origins, directions, offset)
+    dist = _surface_distance(shape, size, points)
+    # Meshes approximate curved surfaces: allow the chord error of the tessellation.
+    tol = 1e-6 if shape == "cuboid" else 2e-3
+    assert np.abs(dist - offset).max() < tol + (1e-6 if offset == 0 else 0.0005)
+
+
+def test_box_face_points_for_the_hands():
+    pts = contact_locations(ObjectCfg(), np.zeros((2, 3)), np.array([[0, 1, 0], [0, -1, 0]]), 0.005)
+    assert np.allclose(pts, [[0, 0.105, 0], [0, -0.105, 0]], atol=1e-9)
+
+
+def test_bad_objects_are_rejected():
+    with pytest.raises(ConfigError, match="unknown object shape 'cone'; valid: cuboid, cylinder, sphere"):
+        ObjectCfg(shape="cone")
+    with pytest.raises(ConfigError, match=r"object shape 'cylinder' needs size = 2 positive values .* got \[0.1\]"):
+        ObjectCfg(shape="cylinder", size=[0.1])
+    with pytest.raises(ConfigError, match=r"needs size = 3 positive values .* got \[0.2, -0.2, 0.2\]"):
+        ObjectCfg(shape="cuboid", size=[0.2, -0.2, 0.2])
+    with pytest.raises(ConfigError, match="unknown object shape 'cube'"):
+        small_task("Humanoid-Bimanual", 2, ("env.scene.objects.object.shape=cube",))
+
+
+@pytest.mark.parametrize("shape,size", SHAPES)
+def test_scene_builds_for_each_shape(shape, size):
+    obj = ObjectCfg(shape=shape, size=size, pos=[0.4, 0.0, 0.68 + ObjectCfg(shape=shape, size=size).half_height])
+    scene = build_scene(SceneCfg(robot="g1_arms", table=TableCfg(), objects={"object": obj}))
+    m = scene.model
+    gid = m.geom("object").id
+    assert m.body_mass[m.geom_bodyid[gid]] == pytest.approx(0.6)
+    assert m.geom("table").id >= 0 and m.joint("object").id >= 0
+
+
+@pytest.fixture(scope="module")
+def bimanual_env():
+    torch.manual_seed(0)
+    return make_env(small_task("Humanoid-Bimanual", 4), device="cpu", verbose=False)
+
+
+def test_observation_sizes(bimanual_env):
+    env = bimanual_env
+    # arm q, qd 14 + 14, object pose and velocity 3 + 4 + 3 + 3, indicators 4, locations 12,
+    # time left 1, contact error 6, goal deltas 14, last action 14
+    assert env.observation_manager.group_dims["policy"] == 28 + 13 + 4 + 12 + 1 + 6 + 14 + 14
+    assert env.num_actions == 14
+
+
+def test_pose_errors_and_reward_on_hand_set_targets(bimanual_env):
+    env = bimanual_env
+    env.reset()
+    cmd = env.command_manager.get("object_pose")
+    obj = env.objects["object"]
+    cmd.target_pos.copy_(obj.pos_w + torch.tensor([0.03, 0.0, 0.04]))        # 5 cm away
+    zero = torch.zeros(4)
+    cmd.target_quat.copy_(quat_mul(obj.quat_w, quat_from_euler_xyz(zero, zero, torch.full((4,), 0.3))))  # 0.3 rad
+    assert torch.allclose(cmd.pos_error, torch.full((4,), 0.05), atol=1e-5)
+    assert torch.allclose(cmd.rot_error, torch.full((4,), 0.3), atol=1e-4)
+    r = mterms.object_pose_tracking(env, "object_pose", c_pos=0.02, eps_pos=0.02, c_rot=0.1, eps_rot=0.1)
+    assert torch.allclose(r, torch.full((4,), 0.02 / 0.07 + 0.1 / 0.4), atol=1e-4)
+
+
+def test_repose_goal_advances_within_threshold(bimanual_env):
+    env = bimanual_env
+    env.reset()
+    cmd = env.command_manager.get("object_pose")
+    cmd.task.fill_(0)                                  # repose everywhere
+    cmd.row.fill_(1)                                   # holding
+    cmd._refresh()
+    obj = env.objects["object"]
+    cmd.target_pos.copy_(obj.pos_w)
+    cmd.target_quat.copy_(obj.quat_w)
+    cmd.target_pos[0, 2] += 0.2                        # env 0 is far from its target
+    nxt = cmd.next_target_pos.clone()
+    env.command_manager.compute(env.step_dt)
+    assert cmd.goal_reached.tolist() == [0.0, 1.0, 1.0, 1.0]
+    assert torch.equal(cmd.target_pos[1:], nxt[1:])    # the next target became current
+    assert not torch.equal(cmd.next_target_pos[1:], nxt[1:])
+
+
+def test_reorient_turns_by_the_angle_per_hold(bimanual_env):
+    env = bimanual_env
+    env.reset()
+    cmd = env.command_manager.get("object_pose")
+    cmd.task.fill_(1)
+    cmd.row.fill_(0)
+    cmd.turns.zero_()
+    cmd.next_target_quat.copy_(cmd._reorient_target(torch.ones(4))[1])
+    cmd._refresh()
+    assert not cmd.indicator.any() and cmd.next_indicator.all()
+    # detach command over with the hands off the object: the first hold asks for a 45 degree turn
+    cmd.time_left_contact.fill_(0.0)
+    env.command_manager.compute(env.step_dt)
+    assert cmd.indicator.all()
+    assert torch.allclose(cmd.rot_error, torch.full((4,), math.pi / 4), atol=1e-4)
+    assert cmd.turns.tolist() == [1.0] * 4
+
+
+def test_object_drop_terminates(bimanual_env):
+    env = bimanual_env
+    env.reset()
+    obj = env.objects["object"]
+    obj.sim.qpos[1, obj._q + 2] = 0.3                  # env 1's box on the floor
+    assert mterms.object_dropped(env, minimum_height=0.58).tolist() == [False, True, False, False]
+
+
+def test_one_hot_baseline_sees_task_and_size_not_contacts():
+    env = make_env(small_task("Humanoid-Bimanual-OneHot", 2), device="cpu", verbose=False)
+    terms = env.observation_manager.groups["policy"].cfgs
+    funcs = {c.func.__name__ for c in terms.values()}
+    assert {"task_one_hot", "object_size"} <= funcs
+    assert not funcs & {"contact_indicators", "contact_locations_b", "contact_time_left", "contact_goal_error_b"}
+    size = mterms.object_size(env)
+    assert torch.allclose(size[0], torch.tensor([0.2, 0.2, 0.23]))
