@@ -150,3 +150,21 @@ def test_one_hot_baseline_sees_task_and_size_not_contacts():
     assert not funcs & {"contact_indicators", "contact_locations_b", "contact_time_left", "contact_goal_error_b"}
     size = mterms.object_size(env)
     assert torch.allclose(size[0], torch.tensor([0.2, 0.2, 0.23]))
+
+
+def test_bimanual_trains_and_plays(tmp_path):
+    import json
+
+    import play
+    import train
+
+    assert train.main(["--task", "Humanoid-Bimanual-Repose", "--num_envs", "2", "--max_iterations", "1", "--device",
+                       "cpu", "--log_root", str(tmp_path), "agent.num_steps_per_env=4",
+                       "agent.algorithm.num_mini_batches=2"]) == 0
+    (run,) = (tmp_path / "Humanoid-Bimanual-Repose").iterdir()
+    out = tmp_path / "m.json"
+    assert play.main(["--task", "Humanoid-Bimanual-Repose", "--checkpoint", str(run / "model_0.pt"), "--num_envs", "2",
+                      "--steps", "40", "--warmup_steps", "2", "--device", "cpu", "--json", str(out)]) == 0
+    metrics = json.loads(out.read_text())["metrics"]
+    assert 0.0 <= metrics["hamming_distance"] <= 1.0
+    assert metrics["object_pos_error"] > 0.0 and 0.0 <= metrics["object_rot_error"] <= math.pi

@@ -12,7 +12,8 @@ Two kinds of metrics come out of :func:`evaluate`:
   :class:`~contact_explicit.mdp.commands.velocity.UniformVelocityCommand`, the planar velocity
   error ``velocity_error_xy`` (m/s) and ``yaw_rate_error`` (rad/s); for every
   :class:`~contact_explicit.mdp.commands.ContactGoalBase`, ``hamming_distance`` (desired vs
-  actual contact, per foot and step) and ``contact_location_error`` (m, feet wanted and touching);
+  actual contact, per foot and step) and ``contact_location_error`` (m, feet wanted and touching),
+  and for object-pose goals ``object_pos_error`` (m) and ``object_rot_error`` (rad);
   plus ``fall_rate`` (share of finished episodes that ended by a failure, not a time-out),
   ``fall_fraction_started`` (falls per episode started, unfinished ones counted as not fallen)
   and ``episodes``.
@@ -89,6 +90,8 @@ class Evaluator:
         # Per contact-goal term: summed Hamming distance (per foot and step) over valid env-steps,
         # summed contact-location error and its count (feet wanted and touching).
         self._goal_sums = {name: (zero(), zero(), zero()) for name in self.goal_terms}
+        # Object-pose goals (manipulation): summed position and rotation errors over valid env-steps.
+        self._pose_sums = {name: (zero(), zero()) for name, t in self.goal_terms.items() if hasattr(t, "pos_error")}
         self._goal_steps = zero()
         self._episodes = zero()
         self._falls = zero()
@@ -149,6 +152,10 @@ class Evaluator:
                 both = wanted & contact & valid[:, None]
                 err += ((location - feet).norm(dim=-1).to(torch.float64) * both).sum()
                 count += both.sum()
+            for name, (pos_sum, rot_sum) in self._pose_sums.items():
+                term = self.goal_terms[name]
+                pos_sum += (term.pos_error.to(torch.float64) * valid).sum()
+                rot_sum += (term.rot_error.to(torch.float64) * valid).sum()
 
         for key, value in (extras.get("log") or {}).items():
             value = torch.as_tensor(value, device=env.device).to(torch.float64).mean()
@@ -177,6 +184,10 @@ class Evaluator:
             suffix = "" if single_goal else f"/{name}"
             out[f"hamming_distance{suffix}"] = ratio(ham, self._goal_steps)
             out[f"contact_location_error{suffix}"] = ratio(err, count)
+        for name, (pos_sum, rot_sum) in self._pose_sums.items():
+            suffix = "" if single_goal else f"/{name}"
+            out[f"object_pos_error{suffix}"] = ratio(pos_sum, self._goal_steps)
+            out[f"object_rot_error{suffix}"] = ratio(rot_sum, self._goal_steps)
         out["fall_rate"] = ratio(self._falls, self._episodes)
         # Episodes started = one per env plus one per reset; unfinished ones count as not fallen.
         out["fall_fraction_started"] = ratio(self._falls, self._episodes + self.env.num_envs)

@@ -11,7 +11,13 @@
   shoulder pitch < 0 raises the arm forward, elbow > 0 flexes (forearm forward-up).
   Joint order (and actuator order): left leg, right leg, waist, left arm, right arm.
 
-  Total mass 34.66 kg in explicit <inertial> elements; geoms carry no mass.
+  Total mass 34.66 kg in explicit <inertial> elements (geoms carry no mass): pelvis 4.0,
+  waist links 0.6, torso with head, battery and computer 9.4, each leg 7.08 (hip links 1.2 +
+  1.3, thigh 2.2, shin 1.7, ankle 0.08, foot 0.6), each arm 3.25 (shoulder links 0.65 + 0.6,
+  upper arm 0.6, forearm 0.55, wrist links 0.3 + 0.25, hand 0.3).
+  Key lengths: pelvis origin to hip pitch axis 0.10, hip pitch to knee 0.35, knee to ankle 0.30,
+  ankle to sole 0.05 (straight leg 0.80; 0.79 at the default pose); shoulder 0.34 above the
+  pelvis, shoulder to elbow 0.20, elbow to wrist 0.18, wrist to hand centre 0.06; head top 1.32.
   Collision geoms are primitives only (15): pelvis/torso boxes, head sphere, capsule thighs,
   shins, upper arms and forearms, box feet, sphere ("rubber ball") hands.
 
