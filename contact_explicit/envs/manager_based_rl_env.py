@@ -154,7 +154,7 @@ class ManagerBasedRlEnv(VecEnv):
         self.extras = {"time_outs": time_outs, "log": {}}
         if self.common_step_counter % self.cfg.log_interval == 0:
             self.extras["log"] = {**self._log.flush(), **self.curriculum_manager.log(),
-                                  "Sim/overflow_worlds": (self.sim.overflow != 0).float().mean()}
+                                  "Sim/overflow_worlds": self.sim.overflowed_worlds().float().mean()}
         return self.get_observations(), reward, dones.float(), self.extras
 
     def reset(self) -> TensorDict:

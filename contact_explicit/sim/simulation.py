@@ -213,6 +213,13 @@ class Simulation:
         with wp.ScopedDevice(self.wp_device):
             mjw.set_const(self.model, self.data)
 
+    #: Overflow bits that mean lost contacts or constraints (solver iteration limits are not).
+    BUFFER_OVERFLOWS = int(mjw.OverflowType.ALL) & ~int(mjw.OverflowType.ITERATIONS | mjw.OverflowType.LS_ITERATIONS)
+
+    def overflowed_worlds(self) -> torch.Tensor:
+        """Worlds whose contact or constraint buffers overflowed since their last reset, (num_envs,) bool."""
+        return (self.overflow & self.BUFFER_OVERFLOWS) != 0
+
     def overflow_report(self) -> str | None:
         """A message naming the overflowing buffer and the config key to raise, or None (host sync)."""
         flags = int(np.bitwise_or.reduce(self.overflow.cpu().numpy()))

@@ -1,0 +1,22 @@
+#!/bin/bash
+# Train a task for a wall-clock budget, keep only the newest checkpoint, then evaluate it; every
+# result lands flat under $OUT (the GPU machine's return folder) or ./out elsewhere. Made for the
+# device tool's 10-minute calls: a second call continues with RESUME=path/to/model_N.pt.
+#
+#   bash benchmarks/gpu_train_eval.sh TASK NUM_ENVS TRAIN_SECONDS [EVAL_STEPS] [key=value ...]
+#   RESUME=.resume/model_500.pt bash benchmarks/gpu_train_eval.sh Quadruped-MultiGait 8192 480
+set -uo pipefail
+TASK=$1; NUM_ENVS=$2; SECONDS_BUDGET=$3; EVAL_STEPS=${4:-1000}; shift $(( $# < 4 ? $# : 4 ))
+OUT=${OUT:-out}; mkdir -p "$OUT"
+RESUME_ARGS=(); [ -n "${RESUME:-}" ] && RESUME_ARGS=(--checkpoint "$RESUME")
+# SIGINT lets the run end between iterations; checkpoints are written atomically every save_interval.
+timeout -s INT "$SECONDS_BUDGET" python train.py --task "$TASK" --num_envs "$NUM_ENVS" --log_root "$OUT/logs" \
+  "${RESUME_ARGS[@]}" agent.save_interval=50 "$@" 2>&1 | grep --line-buffered "^\[$TASK\]\|rror\|resumed" \
+  | tee "$OUT/train_$TASK.log" | awk 'NR % 25 == 1'
+RUN=$(ls -d "$OUT/logs/$TASK"/*/ | sort | tail -1)
+LAST=$(ls "$RUN"model_*.pt | sed 's/.*model_\([0-9]*\)\.pt$/\1 &/' | sort -n | tail -1 | cut -d' ' -f2)
+cp "$LAST" "$OUT/$TASK.pt" && cp "$RUN"events.out.tfevents.* "$OUT/" 2>/dev/null
+rm -rf "$OUT/logs"
+echo "checkpoint: $LAST"
+python play.py --task "$TASK" --checkpoint "$OUT/$TASK.pt" --num_envs 1024 --steps "$EVAL_STEPS" \
+  --json "$OUT/eval_$TASK.json" env.observations.policy.enable_corruption=false "$@" 2>&1 | tail -30
