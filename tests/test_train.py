@@ -89,3 +89,20 @@ def test_cli_errors_exit_with_a_message(capsys):
 def test_task_list(capsys):
     assert train.main(["--task", "list"]) == 0
     assert "Quadruped-Velocity-Forward" in capsys.readouterr().out
+
+
+def test_progress_line_reports_finished_episodes(tmp_path, capsys):
+    assert train.main(["--task", "Quadruped-Velocity", "--max_iterations", "2", "--log_root", str(tmp_path), *SMALL,
+                       "env.episode_length_s=0.1"]) == 0
+    lines = [l for l in capsys.readouterr().out.splitlines() if l.startswith("[Quadruped-Velocity] it 2/2")]
+    assert lines and "ep len 5 " in lines[0]  # 0.1 s episodes are 5 steps of 20 ms
+
+
+def nan_reward(env):
+    return torch.full((env.num_envs,), float("nan"))
+
+
+def test_nan_from_the_env_stops_training_with_the_culprit(tmp_path):
+    with pytest.raises(ValueError, match="NaN in reward"):
+        train.main(["--task", "Quadruped-Velocity", "--max_iterations", "1", "--log_root", str(tmp_path), *SMALL,
+                    "env.rewards.broken={func: 'tests.test_train:nan_reward', weight: 1.0}"])

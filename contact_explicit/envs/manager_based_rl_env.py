@@ -111,6 +111,8 @@ class ManagerBasedRlEnv(VecEnv):
                 raise ConfigError(f"env.observations must define group '{group}'; "
                                   f"defined: {', '.join(self.observation_manager.groups) or '(none)'}")
         self._obs = self.observation_manager.compute()
+        self._nan_names = [*self._obs.keys(), "reward"]
+        self._nan_seen = torch.zeros(len(self._nan_names), dtype=torch.bool, device=self.device)
         if verbose:
             print(self.describe())
 
@@ -150,6 +152,8 @@ class ManagerBasedRlEnv(VecEnv):
         self.command_manager.compute(self.step_dt)
         self.event_manager.apply("interval", self._all, dt=self.step_dt)
         self._obs = self.observation_manager.compute()
+        # NaN check without a host sync: flags are read once per iteration (nan_report).
+        self._nan_seen |= torch.stack([*(torch.isnan(v).any() for v in self._obs.values()), torch.isnan(reward).any()])
 
         self.extras = {"time_outs": time_outs, "log": {}}
         if self.common_step_counter % self.cfg.log_interval == 0:
@@ -162,6 +166,16 @@ class ManagerBasedRlEnv(VecEnv):
         self._reset_envs(self._all, log=False)
         self._obs = self.observation_manager.compute()
         return self.get_observations()
+
+    def nan_report(self) -> str | None:
+        """Which outputs contained NaN since the last call (one host sync), or None."""
+        seen = self._nan_seen.tolist()
+        self._nan_seen.zero_()
+        bad = [name for name, flag in zip(self._nan_names, seen) if flag]
+        if not bad:
+            return None
+        return (f"NaN in {', '.join(bad)}: check the terms of those groups (and physics overflow: "
+                f"{self.sim.overflow_report() or 'none'})")
 
     def contact_found(self, sensor: str) -> torch.Tensor:
         """Contact state of each member of contact-sensor group ``sensor``, (num_envs, members) bool."""

@@ -27,6 +27,9 @@ def build_train_cfg(agent: AgentCfg) -> dict:
         "algorithm": {"class_name": "contact_explicit.rl.ppo:EntropyDecayPPO", **copy.deepcopy(agent.algorithm)},
         "actor": copy.deepcopy(agent.actor),
         "critic": copy.deepcopy(agent.critic),
+        # rsl-rl's check syncs with the device three times per step; the env flags NaN on the
+        # device instead and the runner checks once per iteration.
+        "check_for_nan": False,
     }
     return cfg
 
@@ -58,26 +61,72 @@ class Runner(OnPolicyRunner):
     # Progress ------------------------------------------------------------------------------
 
     def _wrap_logger(self) -> None:
-        log_fn = self.logger.log
+        """Replace the logger's per-step bookkeeping (one host sync per step) by device sums read
+        once per iteration, and its multi-line report by one progress line."""
+        logger = self.logger
+        log_fn = logger.log
         start = time.time()
+        dev = logger.device
+        done_reward = torch.zeros((), device=dev)
+        done_length = torch.zeros((), device=dev)
+        done_count = torch.zeros((), device=dev)
+        use_device_sums = not self.cfg["algorithm"].get("rnd_cfg")
+
+        def process_env_step(rewards, dones, extras, intrinsic_rewards=None):
+            if logger.writer is None:
+                return
+            if "log" in extras and extras["log"]:
+                logger.ep_extras.append(extras["log"])
+            logger.cur_reward_sum += rewards
+            logger.cur_episode_length += 1
+            d = (dones > 0).float()
+            done_reward.add_((logger.cur_reward_sum * d).sum())
+            done_length.add_((logger.cur_episode_length * d).sum())
+            done_count.add_(d.sum())
+            logger.cur_reward_sum.mul_(1.0 - d)
+            logger.cur_episode_length.mul_(1.0 - d)
+
+        if use_device_sums:
+            logger.process_env_step = process_env_step
+
+        # Check the rollout for NaN once, before it reaches the PPO update.
+        compute_returns = self.alg.compute_returns
+
+        def checked_compute_returns(obs):
+            nan = getattr(self.env, "nan_report", lambda: None)()
+            if nan:
+                raise ValueError(f"iteration {self.current_learning_iteration}: {nan}")
+            return compute_returns(obs)
+
+        self.alg.compute_returns = checked_compute_returns
 
         def concise_log(**kw):
+            if use_device_sums:
+                n = float(done_count)
+                if n > 0:
+                    # The iteration's finished episodes stand in for rsl-rl's last-100 window.
+                    logger.rewbuffer.clear()
+                    logger.lenbuffer.clear()
+                    logger.rewbuffer.append(float(done_reward) / n)
+                    logger.lenbuffer.append(float(done_length) / n)
+                for t in (done_reward, done_length, done_count):
+                    t.zero_()
             with contextlib.redirect_stdout(io.StringIO()):
                 log_fn(**kw)
-            if self.logger.writer is None:
+            if logger.writer is None:
                 return
             it, total = kw["it"], kw["total_it"]
-            steps = self.cfg["num_steps_per_env"] * self.env.num_envs * self.logger.gpu_world_size
+            steps = self.cfg["num_steps_per_env"] * self.env.num_envs * logger.gpu_world_size
             fps = steps / max(kw["collect_time"] + kw["learn_time"], 1e-9)
-            rew = statistics.mean(self.logger.rewbuffer) if len(self.logger.rewbuffer) else float("nan")
-            length = statistics.mean(self.logger.lenbuffer) if len(self.logger.lenbuffer) else float("nan")
+            rew = statistics.mean(logger.rewbuffer) if len(logger.rewbuffer) else float("nan")
+            length = statistics.mean(logger.lenbuffer) if len(logger.lenbuffer) else float("nan")
             done = it + 1 - kw["start_it"]
             eta = (time.time() - start) / done * (total - kw["start_it"] - done)
             print(f"[{self.task_name}] it {it + 1}/{total}  {fps / 1e3:.0f}k steps/s  reward {rew:.2f}  "
                   f"ep len {length:.0f}  entropy {kw['loss_dict'].get('entropy_coef', float('nan')):.4f}  "
                   f"eta {eta / 60:.1f} min", flush=True)
 
-        self.logger.log = concise_log
+        logger.log = concise_log
 
     # Checkpoints ---------------------------------------------------------------------------
 
