@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from contact_explicit.robots.robot_cfg import load_robot_cfg
+from tests.robot_models import default_qpos, plain_model
 
 DT = 0.005
 SIDES = ("left", "right")
@@ -45,35 +46,9 @@ def _part(name: str) -> str:
 
 
 def _compile(cfg, gains: bool = True) -> mujoco.MjModel:
-    spec = mujoco.MjSpec.from_file(str(cfg.mjcf_path))
-    if gains:  # what the framework's scene builder does with the robot YAML
-        for act in spec.actuators:
-            group = next(g for g in cfg.actuators if re.fullmatch(g.joints, act.target))
-            act.gainprm[0] = group.kp
-            act.biasprm[0], act.biasprm[1], act.biasprm[2] = 0.0, -group.kp, -group.kd
-            if group.armature is not None:
-                spec.joint(act.target).armature = group.armature
-    floor = spec.worldbody.add_geom()
-    floor.name = "floor"
-    floor.type = mujoco.mjtGeom.mjGEOM_PLANE
-    floor.size = [0.0, 0.0, 0.05]
-    floor.contype = 1
-    floor.conaffinity = 1
-    m = spec.compile()
-    m.opt.timestep = DT
-    return m
+    return plain_model(cfg, DT, gains)
 
 
-def _default_qpos(cfg, model) -> np.ndarray:
-    """Default joint angles in actuated-joint (qpos[7:]) order; first full match wins."""
-    q = np.zeros(model.nq - 7)
-    for j in range(1, model.njnt):
-        name = model.joint(j).name
-        for pattern, value in cfg.default_joint_pos.items():
-            if re.fullmatch(pattern, name):
-                q[model.jnt_qposadr[j] - 7] = value
-                break
-    return q
 
 
 @pytest.fixture(scope="module", params=["g1", "g1_arms"])
@@ -172,7 +147,7 @@ def test_cfg_matches_model(cfg):
         assert m.actuator_gainprm[a, 0] == pytest.approx(group.kp)
         assert m.actuator_biasprm[a, 2] == pytest.approx(-group.kd)
     # Default pose inside the joint ranges.
-    q = _default_qpos(cfg, m)
+    q = default_qpos(cfg, m)
     lo, hi = m.jnt_range[1:, 0], m.jnt_range[1:, 1]
     assert np.all((lo <= q) & (q <= hi))
 
@@ -198,7 +173,7 @@ def test_arm_gains_from_armature():
 def _stand(cfg, seconds: float = 3.0):
     m = _compile(cfg)
     data = mujoco.MjData(m)
-    q0 = _default_qpos(cfg, m)
+    q0 = default_qpos(cfg, m)
     data.qpos[:3] = cfg.init_pos
     data.qpos[3:7] = cfg.init_quat
     data.qpos[7:] = q0
@@ -246,7 +221,7 @@ def test_arms_pose_hands_in_front():
     m = _compile(cfg)
     data = mujoco.MjData(m)
     data.qpos[3] = 1.0
-    data.qpos[7:] = _default_qpos(cfg, m)
+    data.qpos[7:] = default_qpos(cfg, m)
     mujoco.mj_kinematics(m, data)
     sole = data.site_xpos[m.site("left_foot").id][2]
     data.qpos[2] -= sole  # qpos starts at qpos0 (the body's pos in the MJCF)
@@ -268,7 +243,7 @@ def test_fallen_budget_exceeds_warp_default():
     cfg = load_robot_cfg("g1")
     m = _compile(cfg)
     data = mujoco.MjData(m)
-    q0 = _default_qpos(cfg, m)
+    q0 = default_qpos(cfg, m)
     data.qpos[:3] = cfg.init_pos
     data.qpos[3] = 1.0
     data.qpos[7:] = q0

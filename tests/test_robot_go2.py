@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from contact_explicit.robots.robot_cfg import load_robot_cfg
+from tests.robot_models import default_qpos, plain_model
 
 LEGS = ("FL", "FR", "RL", "RR")
 HIP_RANGE = (-1.0472, 1.0472)
@@ -28,28 +29,9 @@ def cfg():
 
 @pytest.fixture(scope="module")
 def model(cfg):
-    spec = mujoco.MjSpec.from_file(str(cfg.mjcf_path))
-    floor = spec.worldbody.add_geom()
-    floor.name = "floor"
-    floor.type = mujoco.mjtGeom.mjGEOM_PLANE
-    floor.size = [0.0, 0.0, 0.05]
-    floor.contype = 1
-    floor.conaffinity = 1
-    m = spec.compile()
-    m.opt.timestep = DT
-    return m
+    return plain_model(cfg, DT)
 
 
-def _default_qpos(cfg, model) -> np.ndarray:
-    """Default joint angles in actuated-joint (qpos[7:]) order; first full match wins."""
-    q = np.zeros(model.nq - 7)
-    for j in range(1, model.njnt):
-        name = model.joint(j).name
-        for pattern, value in cfg.default_joint_pos.items():
-            if re.fullmatch(pattern, name):
-                q[model.jnt_qposadr[j] - 7] = value
-                break
-    return q
 
 
 def test_structure_and_mass(model):
@@ -105,7 +87,7 @@ def test_cfg_matches_model(cfg, model):
 
 def test_pd_stand(cfg, model):
     data = mujoco.MjData(model)
-    q0 = _default_qpos(cfg, model)
+    q0 = default_qpos(cfg, model)
     data.qpos[:3] = cfg.init_pos
     data.qpos[3:7] = cfg.init_quat
     data.qpos[7:] = q0
