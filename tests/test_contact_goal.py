@@ -249,3 +249,15 @@ def test_goal_markers_are_coloured_by_phase(gait_env):
     colours = [tuple(m.rgba) for m in markers[::2]]
     hold, reach = g.PHASE_COLOURS["hold"], g.PHASE_COLOURS["reach"]
     assert colours == [hold, reach, reach, hold]
+
+
+def test_foothold_heights_follow_the_terrain():
+    from contact_explicit.sim.scene import TerrainHeight
+
+    terrain = TerrainHeight(TerrainCfg(boxes=[BoxCfg(pos=[1.0, 0.0, 0.05], size=[0.2, 0.2, 0.05])]), "cpu")
+    xy = torch.tensor([[0.0, 0.0], [1.1, 0.1], [1.3, 0.0], [0.85, -0.19]])
+    assert torch.allclose(terrain(xy), torch.tensor([0.0, 0.1, 0.0, 0.1]))
+    local = torch.tensor([[[0.0, 0.0], [1.1, 0.1]]])
+    p = foothold_positions(torch.zeros(1, 2, dtype=torch.long), torch.zeros(1), torch.zeros(1, 2), torch.zeros(1),
+                           torch.zeros(1), torch.zeros(1), torch.tensor([2]), 0.35, local, 0.022, terrain)
+    assert torch.allclose(p[0, :, 2], torch.tensor([0.022, 0.122]))

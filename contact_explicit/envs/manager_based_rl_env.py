@@ -28,6 +28,7 @@ from contact_explicit.managers import (
 )
 from contact_explicit.sim import Articulation, Simulation, build_scene
 from contact_explicit.sim.objects import RigidObject
+from contact_explicit.sim.scene import TerrainHeight
 from contact_explicit.utils.config import ConfigError
 
 
@@ -80,6 +81,8 @@ class ManagerBasedRlEnv(VecEnv):
         # default pose through their PD.
         self.sim.ctrl_target[:, self.robot.actuator_ids] = self.robot.default_joint_pos[self.robot.actuated_joints]
         self.objects = {name: RigidObject(name, obj, self.sim) for name, obj in cfg.scene.objects.items()}
+        self.terrain_height = TerrainHeight(cfg.scene.terrain, self.sim.device)
+        """Callable: terrain height (m) under world xy points (..., 2)."""
         """Free objects by name."""
         self.num_envs = cfg.num_envs
         self.device = self.sim.device

@@ -6,6 +6,7 @@ import re
 from dataclasses import dataclass, field
 
 import mujoco
+import torch
 
 from contact_explicit.robots.robot_cfg import RobotCfg, load_robot_cfg
 from contact_explicit.sim.objects import ObjectCfg, TableCfg, add_object, add_table
@@ -34,6 +35,24 @@ class TerrainCfg:
     """Half-extent of the plane (m); 0 is infinite."""
     boxes: list[BoxCfg] = field(default_factory=list)
     """Static boxes placed on the plane (same in every world)."""
+
+
+class TerrainHeight:
+    """Height of the terrain under world xy points: the plane (z = 0) or the top of a box."""
+
+    def __init__(self, cfg: TerrainCfg, device: str):
+        boxes = [[b.pos[0], b.pos[1], b.pos[2] + b.size[2], b.size[0], b.size[1]] for b in cfg.boxes]
+        self.boxes = torch.tensor(boxes, dtype=torch.float32, device=device).reshape(-1, 5)
+        """(num_boxes, 5): centre x, centre y, top z, half-extent x, half-extent y (axis-aligned)."""
+
+    def __call__(self, xy: torch.Tensor) -> torch.Tensor:
+        """Terrain height (m) under ``xy`` (..., 2), shape (...)."""
+        if self.boxes.shape[0] == 0:
+            return torch.zeros(xy.shape[:-1], device=xy.device)
+        b = self.boxes
+        d = (xy[..., None, :] - b[:, :2]).abs()                                  # (..., B, 2)
+        inside = (d[..., 0] <= b[:, 3]) & (d[..., 1] <= b[:, 4])                  # (..., B)
+        return torch.where(inside, b[:, 2], torch.zeros_like(b[:, 2])).amax(dim=-1).clamp(min=0.0)
 
 
 @dataclass

@@ -34,14 +34,16 @@ from contact_explicit.utils.math import quat_apply_inverse, yaw_from_quat
 
 def foothold_positions(n_land: torch.Tensor, theta0: torch.Tensor, origin: torch.Tensor, heading: torch.Tensor,
                        yaw_rate: torch.Tensor, stride: torch.Tensor, rows_per_cycle: torch.Tensor,
-                       row_time: float, foot_local: torch.Tensor, height: float) -> torch.Tensor:
+                       row_time: float, foot_local: torch.Tensor, height: float,
+                       terrain_height=None) -> torch.Tensor:
     """Footholds of plan rows ``n_land`` (num_envs, num_ee) as world positions (num_envs, num_ee, 3).
 
     The base reference moves ``stride / rows_per_cycle`` per row along ``theta + heading`` while
     its yaw ``theta`` turns by ``yaw_rate * row_time`` per row; a foothold is the base reference
     of its landing row plus the foot's local position (num_envs, num_ee, 2) rotated by that yaw.
     The sum over rows has the closed form ``sin(n d/2) / sin(d/2)`` (``n`` for d -> 0), valid for
-    negative rows too (footholds placed before the plan started).
+    negative rows too (footholds placed before the plan started). The foothold height is
+    ``height`` above ``terrain_height(xy)`` (a callable; None is flat ground at z = 0).
     """
     n = n_land.float()
     dtheta = (yaw_rate * row_time)[:, None]                      # (N, 1)
@@ -55,7 +57,10 @@ def foothold_positions(n_land: torch.Tensor, theta0: torch.Tensor, origin: torch
     c, s = torch.cos(theta), torch.sin(theta)
     fx, fy = foot_local[..., 0], foot_local[..., 1]
     xy = base_xy + torch.stack([c * fx - s * fy, s * fx + c * fy], dim=-1)
-    return torch.cat([xy, torch.full_like(xy[..., :1], height)], dim=-1)
+    z = torch.full_like(xy[..., 0], height)
+    if terrain_height is not None:
+        z = z + terrain_height(xy)
+    return torch.cat([xy, z[..., None]], dim=-1)
 
 
 def contact_phases(indicator: torch.Tensor, time_left: torch.Tensor, delta: float) -> dict[str, torch.Tensor]:
@@ -199,7 +204,7 @@ class ContactGoalCommand(ContactGoalBase):
         max_overdue_s: float = 1.0
         """Advance anyway (no bonus) after the plan has waited this long (s)."""
         contact_height: float | None = None
-        """Height of the end-effector site on flat ground (m); None uses the contact geom's radius."""
+        """Height of the end-effector site above the terrain in contact (m); None uses the contact geom's radius."""
 
     def __init__(self, env, cfg, name=""):
         super().__init__(env, cfg, name)
@@ -289,7 +294,7 @@ class ContactGoalCommand(ContactGoalBase):
         land1 = self.row[:, None] + t.landing[self.gait, k1]
         land2 = (self.row + 1)[:, None] + t.landing[self.gait, k2]
         args = (self.theta0, self.origin, self.heading, self.yaw_rate, self.stride, R, self.row_time,
-                self.foot_local, self.height)
+                self.foot_local, self.height, self.env.terrain_height)
         self.location.copy_(foothold_positions(land1, *args))
         self.next_location.copy_(foothold_positions(land2, *args))
 
