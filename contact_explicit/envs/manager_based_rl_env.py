@@ -81,9 +81,9 @@ class ManagerBasedRlEnv(VecEnv):
         # default pose through their PD.
         self.sim.ctrl_target[:, self.robot.actuator_ids] = self.robot.default_joint_pos[self.robot.actuated_joints]
         self.objects = {name: RigidObject(name, obj, self.sim) for name, obj in cfg.scene.objects.items()}
+        """Free objects by name."""
         self.terrain_height = TerrainHeight(cfg.scene.terrain, self.sim.device)
         """Callable: terrain height (m) under world xy points (..., 2)."""
-        """Free objects by name."""
         self.num_envs = cfg.num_envs
         self.device = self.sim.device
         self.step_dt = self.sim.step_dt
