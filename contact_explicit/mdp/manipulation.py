@@ -84,12 +84,7 @@ def task_one_hot(env: "ManagerBasedRlEnv", command_name: str) -> torch.Tensor:
 
 def object_size(env: "ManagerBasedRlEnv", object_name: str = "object") -> torch.Tensor:
     """The object's size values padded to 3 (cuboid extents; cylinder radius, height; sphere radius), (num_envs, 3)."""
-    obj = _object(env, object_name)
-    cached = getattr(obj, "_size_obs", None)
-    if cached is None:  # built once: a tensor from a list would be a host-to-device copy per step
-        size = list(obj.cfg.size) + [0.0] * 3
-        cached = obj._size_obs = torch.tensor(size[:3], device=env.device).expand(env.num_envs, 3)
-    return cached
+    return _object(env, object_name).size_padded.expand(env.num_envs, 3)
 
 
 # Rewards -------------------------------------------------------------------------------

@@ -161,6 +161,8 @@ class RigidObject:
         self.geom_id = mujoco.mj_name2id(mjm, mujoco.mjtObj.mjOBJ_GEOM, name)
         self.default_pos = torch.tensor(cfg.pos, dtype=torch.float32, device=sim.device)
         self.default_quat = torch.tensor([1.0, 0.0, 0.0, 0.0], device=sim.device)
+        self.size_padded = torch.tensor((list(cfg.size) + [0.0, 0.0])[:3], dtype=torch.float32, device=sim.device)
+        """The shape's size values padded with zeros to 3, (3,)."""
 
     @property
     def pos_w(self) -> torch.Tensor:
