@@ -65,3 +65,18 @@ def test_committed_checkpoint_plays_out_of_the_box(tmp_path):
     metrics = json.loads(out.read_text())["metrics"]
     # the trained policy tracks its commands; an untrained one is off by ~0.5 m/s
     assert metrics["velocity_error_xy"] < 0.3
+
+
+def test_velocity_grid_on_the_committed_checkpoint(tmp_path):
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("velocity_grid", ROOT / "benchmarks" / "velocity_grid.py")
+    grid = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(grid)
+    out = tmp_path / "grid.json"
+    assert grid.main(["--task", "Quadruped-Velocity", "--checkpoint", str(ROOT / "checkpoints" / "Quadruped-Velocity.pt"),
+                      "--vx", "0.0", "0.5", "--vy", "0.0", "--envs_per_cell", "1", "--steps", "80",
+                      "--warmup_steps", "30", "--device", "cpu", "--json", str(out)]) == 0
+    cells = json.loads(out.read_text())["grid"]
+    assert set(cells) == {"+0.00,+0.00", "+0.50,+0.00"}
+    assert all(0.0 <= e < 0.2 for e in cells.values())  # trained policy: well under the 0.5 m/s of standing still
