@@ -55,16 +55,16 @@ class _Group(ManagerBase):
         return x
 
     def compute(self) -> torch.Tensor:
-        start = 0
-        for term_name, dim in self.term_dims.items():
+        parts = []
+        for term_name in self.term_dims:
             x = self._compute_raw(term_name)
             hist = self.history.get(term_name)
             if hist is not None:
                 hist[:, :-1] = hist[:, 1:].clone()
                 hist[:, -1] = x
                 x = hist.flatten(1)
-            self.buffer[:, start:start + dim] = x
-            start += dim
+            parts.append(x)
+        torch.cat(parts, dim=1, out=self.buffer)  # one copy into the persistent buffer
         return self.buffer
 
     def reset(self, env_mask: torch.Tensor) -> None:

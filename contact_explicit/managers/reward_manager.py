@@ -21,31 +21,45 @@ class RewardManager(ManagerBase):
     def __init__(self, terms: dict[str, RewardTermCfg], env: "ManagerBasedRlEnv"):
         super().__init__(terms, env, section="env.rewards")
         self.check_outputs((env.num_envs,))
-        n = env.num_envs
+        n, k = env.num_envs, len(self.terms)
         self.reward = torch.zeros(n, device=env.device)
-        self.episode_sums = {name: torch.zeros(n, device=env.device) for name in self.terms}
+        # One (num_terms, num_envs) tensor each, so the weighting and sums are single kernels;
+        # the per-term dicts below are row views of them.
+        self._values = torch.zeros(k, n, device=env.device)
+        self._sums = torch.zeros(k, n, device=env.device)
+        self._zeros = torch.zeros(n, device=env.device)
+        self._weights_key: tuple[float, ...] | None = None
+        self._weights = torch.zeros(k, 1, device=env.device)
+        self.episode_sums = dict(zip(self.terms, self._sums.unbind(0)))
         """Per-term sum of weighted reward over the running episode, (num_envs,) each."""
-        self.step_values = {name: torch.zeros(n, device=env.device) for name in self.terms}
+        self.step_values = dict(zip(self.terms, self._values.unbind(0)))
         """Per-term weighted reward rate of the last step (before dt scaling), (num_envs,) each."""
 
+    def _weight_column(self) -> torch.Tensor:
+        # Weights may change (curricula); rebuild the device copy only when they do.
+        key = tuple(cfg.weight for cfg in self.cfgs.values())
+        if key != self._weights_key:
+            self._weights = torch.tensor(key, dtype=torch.float32, device=self.env.device)[:, None]
+            self._weights_key = key
+        return self._weights
+
     def compute(self, dt: float) -> torch.Tensor:
-        self.reward.zero_()
-        for name, cfg in self.cfgs.items():
-            if cfg.weight == 0.0:
-                continue
-            value = self.call(name) * cfg.weight
-            self.step_values[name].copy_(value)
-            self.reward.add_(value, alpha=dt)
-            self.episode_sums[name].add_(value, alpha=dt)
+        weights = self._weight_column()
+        raw = torch.stack([self.call(name) if cfg.weight != 0.0 else self._zeros
+                           for name, cfg in self.cfgs.items()]) if self.cfgs else self._values
+        torch.mul(raw, weights, out=self._values)
+        self._sums.add_(self._values, alpha=dt)
+        torch.sum(self._values, dim=0, out=self.reward)
+        self.reward.mul_(dt)
         return self.reward
 
     def episode_log_values(self, episode_length_s: float) -> dict[str, torch.Tensor]:
         """Per-env episode sum of each term divided by the nominal episode length, (num_envs,) each."""
-        return {f"Episode_Reward/{name}": s / episode_length_s for name, s in self.episode_sums.items()}
+        scaled = self._sums / episode_length_s
+        return {f"Episode_Reward/{name}": row for name, row in zip(self.terms, scaled.unbind(0))}
 
     def reset(self, env_mask: torch.Tensor) -> None:
-        for s in self.episode_sums.values():
-            s.masked_fill_(env_mask, 0.0)
+        self._sums.masked_fill_(env_mask[None, :], 0.0)
         self.reset_terms(env_mask)
 
     def table_header(self):
