@@ -178,3 +178,25 @@ def test_curriculum_changes_a_reward_weight_after_its_step_count():
     env.common_step_counter = 20
     cm.compute(mask)
     assert env.reward_manager.cfgs["a"].weight == 0.5 and cm.log() == {"Curriculum/w": 0.5}
+
+
+CALLS = {"n": 0}
+
+
+def counted_obs(env, k: float = 1.0):
+    CALLS["n"] += 1
+    return torch.full((env.num_envs, 1), k)
+
+
+def test_groups_share_a_pure_term_computed_once_per_step():
+    env = fake_env(2)
+    term = lambda **kw: ObservationTermCfg(func=counted_obs, **kw)  # noqa: E731
+    om = ObservationManager({
+        "policy": ObservationGroupCfg(enable_corruption=True, terms={"a": term(noise=NoiseCfg(low=1.0, high=1.0))}),
+        "critic": ObservationGroupCfg(terms={"a": term(), "b": term(params={"k": 2.0})}),
+    }, env)
+    CALLS["n"] = 0
+    out = om.compute()
+    assert CALLS["n"] == 2  # (k=1) once for both groups, (k=2) once
+    assert out["policy"].tolist() == [[2.0], [2.0]]          # the policy's noise does not leak ...
+    assert out["critic"].tolist() == [[1.0, 2.0], [1.0, 2.0]]  # ... into the critic's copy

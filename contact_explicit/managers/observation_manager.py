@@ -20,15 +20,30 @@ def apply_noise(x: torch.Tensor, noise: NoiseCfg) -> torch.Tensor:
     return x + torch.randn_like(x) * noise.std
 
 
+def _term_key(cfg: ObservationTermCfg):
+    """Identity of a pure function term's raw value (None for stateful class terms)."""
+    if isinstance(cfg.func, type):
+        return None
+    try:
+        return (cfg.func, tuple(sorted((k, repr(v)) for k, v in cfg.params.items())))
+    except TypeError:
+        return None
+
+
 class _Group(ManagerBase):
     """The terms of one group, with their history buffers and the group's output buffer."""
 
     title = "Observations"
 
-    def __init__(self, name: str, cfg: ObservationGroupCfg, env: "ManagerBasedRlEnv"):
+    def __init__(self, name: str, cfg: ObservationGroupCfg, env: "ManagerBasedRlEnv",
+                 shared: dict | None = None):
         self.group_cfg = cfg
         self.name = name
+        # Values of pure function terms computed this step, shared by all groups: the critic
+        # usually repeats most of the policy's terms, and they need computing once.
+        self.shared = {} if shared is None else shared
         super().__init__(cfg.terms, env, section=f"env.observations.{name}.terms")
+        self._keys = {n: _term_key(c) for n, c in self.cfgs.items()}
         self.term_dims: dict[str, int] = {}
         self.history: dict[str, torch.Tensor] = {}
         for term_name in self.terms:
@@ -45,7 +60,13 @@ class _Group(ManagerBase):
 
     def _compute_raw(self, term_name: str) -> torch.Tensor:
         cfg: ObservationTermCfg = self.cfgs[term_name]
-        x = self.call(term_name).float()
+        key = self._keys.get(term_name) if hasattr(self, "_keys") else None
+        if key is not None and key in self.shared:
+            x = self.shared[key]
+        else:
+            x = self.call(term_name).float()
+            if key is not None:
+                self.shared[key] = x
         if cfg.noise is not None and self.group_cfg.enable_corruption:
             x = apply_noise(x, cfg.noise)
         if cfg.clip is not None:
@@ -91,7 +112,9 @@ class ObservationManager:
     """All observation groups; :meth:`compute` returns ``{group: (num_envs, dim)}``."""
 
     def __init__(self, groups: dict[str, ObservationGroupCfg], env: "ManagerBasedRlEnv"):
-        self.groups = {name: _Group(name, cfg, env) for name, cfg in groups.items()}
+        self._shared: dict = {}
+        self.groups = {name: _Group(name, cfg, env, self._shared) for name, cfg in groups.items()}
+        self._shared.clear()
 
     @property
     def group_dims(self) -> dict[str, int]:
@@ -99,11 +122,16 @@ class ObservationManager:
 
     def compute(self) -> dict[str, torch.Tensor]:
         """Every group's observation vector; the tensors are persistent buffers (copy to keep)."""
-        return {name: g.compute() for name, g in self.groups.items()}
+        self._shared.clear()
+        out = {name: g.compute() for name, g in self.groups.items()}
+        self._shared.clear()
+        return out
 
     def reset(self, env_mask: torch.Tensor) -> None:
+        self._shared.clear()
         for g in self.groups.values():
             g.reset(env_mask)
+        self._shared.clear()
 
     def __str__(self) -> str:
         return "\n".join(f"[group '{name}', dim {g.dim}]\n{g}" for name, g in self.groups.items())
