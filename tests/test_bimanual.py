@@ -168,3 +168,16 @@ def test_bimanual_trains_and_plays(tmp_path):
     metrics = json.loads(out.read_text())["metrics"]
     assert 0.0 <= metrics["hamming_distance"] <= 1.0
     assert metrics["object_pos_error"] > 0.0 and 0.0 <= metrics["object_rot_error"] <= math.pi
+
+
+def test_repose_targets_lie_in_the_configured_ranges(bimanual_env):
+    cmd = bimanual_env.command_manager.get("object_pose")
+    rest = cmd.object.default_pos
+    d = cmd._bank_pos - rest
+    assert ((d[:, 0] >= 0.0) & (d[:, 0] <= 0.1)).all() and ((d[:, 1] >= -0.15) & (d[:, 1] <= 0.15)).all()
+    assert ((d[:, 2] >= 0.05) & (d[:, 2] <= 0.25)).all()
+    # roll, pitch, yaw each within 0.6 rad: the total rotation angle is at most sqrt(3) * 0.6
+    angle = 2 * torch.atan2(cmd._bank_quat[:, 1:].norm(dim=1), cmd._bank_quat[:, 0].abs())
+    assert angle.max() <= math.sqrt(3) * 0.6 + 1e-5 and angle.mean() > 0.3
+    pos, quat = cmd._repose_target()
+    assert pos.shape == (4, 3) and torch.allclose(quat.norm(dim=1), torch.ones(4), atol=1e-5)

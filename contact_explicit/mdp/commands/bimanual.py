@@ -78,6 +78,8 @@ class BimanualObjectCommand(ContactGoalBase):
         """A pose goal is reached within this position error (m) ..."""
         rot_threshold: float = 0.2
         """... and this rotation error (rad)."""
+        target_bank_size: int = 65536
+        """Repose targets drawn once from the ranges and then picked at random (>> num_envs)."""
         advance_requires_contact: bool = True
         """Contact commands advance only when the hands' contacts equal I_1."""
         max_overdue_s: float = 2.0
@@ -124,6 +126,7 @@ class BimanualObjectCommand(ContactGoalBase):
 
         self._pos_lo, self._pos_hi = bounds(p.pos_range, ("x", "y", "z"))
         self._rot_lo, self._rot_hi = bounds(p.rot_range, ("roll", "pitch", "yaw"))
+        self._build_target_bank(p.target_bank_size)
 
         N, dev = self.num_envs, self.device
         self.task = torch.zeros(N, dtype=torch.long, device=dev)
@@ -157,16 +160,25 @@ class BimanualObjectCommand(ContactGoalBase):
         n = self.num_envs
         return self.object.default_pos.expand(n, 3), self.object.default_quat.expand(n, 4)
 
+    def _build_target_bank(self, size: int) -> None:
+        """Draw ``size`` repose targets once; each step then picks from them with one gather
+        instead of sampling and composing rotations for every environment."""
+        rest_pos, rest_quat = self.object.default_pos, self.object.default_quat
+        dp = torch.rand(size, 3, device=self.device) * (self._pos_hi - self._pos_lo) + self._pos_lo
+        rpy = torch.rand(size, 3, device=self.device) * (self._rot_hi - self._rot_lo) + self._rot_lo
+        self._bank_pos = rest_pos + dp
+        self._bank_quat = quat_mul(rest_quat.expand(size, 4), quat_from_euler_xyz(rpy[:, 0], rpy[:, 1], rpy[:, 2]))
+
     def _repose_target(self) -> tuple[torch.Tensor, torch.Tensor]:
-        rest_pos, rest_quat = self._rest()
-        dp = torch.rand(self.num_envs, 3, device=self.device) * (self._pos_hi - self._pos_lo) + self._pos_lo
-        rpy = torch.rand(self.num_envs, 3, device=self.device) * (self._rot_hi - self._rot_lo) + self._rot_lo
-        return rest_pos + dp, quat_mul(rest_quat, quat_from_euler_xyz(rpy[:, 0], rpy[:, 1], rpy[:, 2]))
+        idx = torch.randint(self._bank_pos.shape[0], (self.num_envs,), device=self.device)
+        return self._bank_pos[idx], self._bank_quat[idx]
 
     def _reorient_target(self, turns: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         rest_pos, rest_quat = self._rest()
-        zero = torch.zeros_like(turns)
-        return rest_pos, quat_mul(rest_quat, quat_from_euler_xyz(zero, zero, turns * self.params.reorient_angle))
+        half = 0.5 * self.params.reorient_angle * turns
+        zero = torch.zeros_like(half)
+        yaw = torch.stack([torch.cos(half), zero, zero, torch.sin(half)], dim=-1)
+        return rest_pos, quat_mul(rest_quat, yaw)
 
     def _advance_targets(self, mask: torch.Tensor) -> None:
         """Make the next target current and draw a new next target where ``mask`` is set."""
