@@ -176,8 +176,8 @@ def test_repose_targets_lie_in_the_configured_ranges(bimanual_env):
     d = cmd._bank_pos - rest
     assert ((d[:, 0] >= 0.0) & (d[:, 0] <= 0.1)).all() and ((d[:, 1] >= -0.15) & (d[:, 1] <= 0.15)).all()
     assert ((d[:, 2] >= 0.05) & (d[:, 2] <= 0.25)).all()
-    # roll, pitch, yaw each within 0.6 rad: the total rotation angle is at most sqrt(3) * 0.6
+    # roll, pitch, yaw each within 0.6 rad: the composed rotation is at most their sum, 1.8 rad
     angle = 2 * torch.atan2(cmd._bank_quat[:, 1:].norm(dim=1), cmd._bank_quat[:, 0].abs())
-    assert angle.max() <= math.sqrt(3) * 0.6 + 1e-5 and angle.mean() > 0.3
+    assert angle.max() <= 1.8 + 1e-5 and angle.mean() > 0.3
     pos, quat = cmd._repose_target()
     assert pos.shape == (4, 3) and torch.allclose(quat.norm(dim=1), torch.ones(4), atol=1e-5)
