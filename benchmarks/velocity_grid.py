@@ -85,6 +85,7 @@ def main(argv=None) -> int:
     pin_commands()
     for c in goal_cmds:  # rebuild the plans from the pinned geometry
         c.reset(torch.ones(n, dtype=torch.bool, device=env.device))
+        c.refresh()
     obs = env.get_observations()
     heading0 = yaw_quat(env.robot.root_quat_w.clone())
     err_sum = torch.zeros(n, device=env.device)

@@ -108,6 +108,7 @@ class ManagerBasedRlEnv(VecEnv):
         self.reward_manager = RewardManager(cfg.rewards, self)
         self.curriculum_manager = CurriculumManager(cfg.curriculum, self)
         self._reset_envs(self._all, log=False)
+        self.command_manager.refresh()
         self.observation_manager = ObservationManager(cfg.observations, self)
         for group in ("policy", "critic"):
             if group not in self.observation_manager.groups:
@@ -167,6 +168,7 @@ class ManagerBasedRlEnv(VecEnv):
     def reset(self) -> TensorDict:
         """Reset every environment (rsl-rl does not call this; play and tests do)."""
         self._reset_envs(self._all, log=False)
+        self.command_manager.refresh()
         self._obs = self.observation_manager.compute()
         return self.get_observations()
 

@@ -45,6 +45,12 @@ class CommandTerm(ManagerTerm):
     def _update(self, dt: float) -> None:
         """Per-step update of command state that is not a resampling (e.g. heading control)."""
 
+    def refresh(self) -> None:
+        """Recompute derived command state (e.g. goal positions from a plan) without advancing time.
+
+        ``compute`` must leave the command current; ``reset`` need not (the env steps commands
+        after every reset and calls ``refresh`` after a reset outside the step)."""
+
     def _draw_time(self, env_mask: torch.Tensor) -> None:
         lo, hi = self.cfg.resampling_time_range
         new = torch.rand(self.num_envs, device=self.device) * (hi - lo) + lo
@@ -98,6 +104,10 @@ class CommandManager(ManagerBase):
     def reset(self, env_mask: torch.Tensor) -> None:
         for term in self.terms.values():
             term.reset(env_mask)
+
+    def refresh(self) -> None:
+        for term in self.terms.values():
+            term.refresh()
 
     def episode_metrics(self) -> dict[str, torch.Tensor]:
         out = {}

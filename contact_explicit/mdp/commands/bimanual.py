@@ -276,6 +276,8 @@ class BimanualObjectCommand(ContactGoalBase):
         self.next_target_pos.copy_(torch.where(m, torch.where(is_repose, rep_pos, reo_pos), self.next_target_pos))
         self.next_target_quat.copy_(torch.where(m, torch.where(is_repose, rep_quat, reo_quat), self.next_target_quat))
         self._draw_duration(env_mask, self.params.command_duration)
+
+    def refresh(self) -> None:
         self._refresh()
 
     def _update_metrics(self) -> None:

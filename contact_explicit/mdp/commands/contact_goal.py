@@ -293,10 +293,13 @@ class ContactGoalCommand(ContactGoalBase):
         self.next_indicator.copy_(t.rows[self.gait, k2])
         land1 = self.row[:, None] + t.landing[self.gait, k1]
         land2 = (self.row + 1)[:, None] + t.landing[self.gait, k2]
-        args = (self.theta0, self.origin, self.heading, self.yaw_rate, self.stride, R, self.row_time,
-                self.foot_local, self.height, self.env.terrain_height)
-        self.location.copy_(foothold_positions(land1, *args))
-        self.next_location.copy_(foothold_positions(land2, *args))
+        # Both goals in one pass: (N, 2E) landing rows against the feet's layout twice.
+        E = land1.shape[1]
+        both = foothold_positions(torch.cat([land1, land2], dim=1), self.theta0, self.origin, self.heading,
+                                  self.yaw_rate, self.stride, R, self.row_time, self.foot_local.repeat(1, 2, 1),
+                                  self.height, self.env.terrain_height)
+        self.location.copy_(both[:, :E])
+        self.next_location.copy_(both[:, E:])
 
     # ---------------------------------------------------------------------------------------
     # Manager hooks
@@ -342,6 +345,8 @@ class ContactGoalCommand(ContactGoalBase):
         self.overdue.masked_fill_(env_mask, 0.0)
         self._draw_duration(env_mask, self.params.command_duration)
         self._draw_time(env_mask)
+
+    def refresh(self) -> None:
         self._refresh()
 
     def _resample(self, env_mask: torch.Tensor) -> None:
