@@ -282,12 +282,13 @@ class BimanualObjectCommand(ContactGoalBase):
 
     def _update_metrics(self) -> None:
         super()._update_metrics()
-        self.metrics["object_pos_error"] += self.pos_error
-        self.metrics["object_rot_error"] += self.rot_error
+        acted = (self._steps > 0).float()
+        self.metrics["object_pos_error"] += self.pos_error * acted
+        self.metrics["object_rot_error"] += self.rot_error * acted
 
     def episode_metrics(self) -> dict[str, torch.Tensor]:
         out = super().episode_metrics()
-        steps = self._steps.clamp(min=1)
+        steps = (self._steps - 1).clamp(min=1)
         out["object_pos_error"] = self.metrics["object_pos_error"] / steps
         out["object_rot_error"] = self.metrics["object_rot_error"] / steps
         out["pose_goals_reached"] = self.metrics["pose_goals_reached"].clone()

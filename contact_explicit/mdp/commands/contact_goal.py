@@ -134,14 +134,16 @@ class ContactGoalBase(CommandTerm):
     def _update_metrics(self) -> None:
         robot = self.env.robot
         contact = robot.ee_contact
-        both = self.indicator & contact
+        # An environment reset in this step acted on its previous episode's goals: skip it once.
+        acted = self._steps > 0
+        both = self.indicator & contact & acted[:, None]
         err = (self.location - robot.ee_pos_w).norm(dim=-1)
         self.metrics["contact_location_error"] += (err * both).sum(dim=1)
         self._loc_count += both.float().sum(dim=1)
-        self.metrics["hamming_distance"] += (self.indicator != contact).float().mean(dim=1)
+        self.metrics["hamming_distance"] += (self.indicator != contact).float().mean(dim=1) * acted
 
     def episode_metrics(self) -> dict[str, torch.Tensor]:
-        steps = self._steps.clamp(min=1)
+        steps = (self._steps - 1).clamp(min=1)   # the first step of an episode is not measured
         return {
             "contact_location_error": self.metrics["contact_location_error"] / self._loc_count.clamp(min=1),
             "hamming_distance": self.metrics["hamming_distance"] / steps,
