@@ -1,0 +1,51 @@
+"""Quaternion helpers against MuJoCo's own routines."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import torch
+
+from contact_explicit.utils.math import (
+    quat_angle_error,
+    quat_apply,
+    quat_apply_inverse,
+    quat_from_euler_xyz,
+    quat_mul,
+    yaw_from_quat,
+)
+
+
+def _random_quats(n, rng):
+    q = rng.normal(size=(n, 4))
+    return q / np.linalg.norm(q, axis=1, keepdims=True)
+
+
+def test_quaternion_product_and_rotation_match_mujoco():
+    rng = np.random.default_rng(0)
+    a, b, v = _random_quats(16, rng), _random_quats(16, rng), rng.normal(size=(16, 3))
+    ours = quat_mul(torch.tensor(a), torch.tensor(b)).numpy()
+    rot = quat_apply(torch.tensor(a), torch.tensor(v)).numpy()
+    for i in range(16):
+        ref, r = np.zeros(4), np.zeros(3)
+        mujoco.mju_mulQuat(ref, a[i], b[i])
+        mujoco.mju_rotVecQuat(r, v[i], a[i])
+        assert np.allclose(ours[i], ref, atol=1e-12) and np.allclose(rot[i], r, atol=1e-12)
+    back = quat_apply_inverse(torch.tensor(a), torch.tensor(rot)).numpy()
+    assert np.allclose(back, v, atol=1e-12)
+
+
+def test_euler_yaw_and_angle_error():
+    roll, pitch, yaw = torch.tensor([0.3]), torch.tensor([-0.2]), torch.tensor([1.1])
+    q = quat_from_euler_xyz(roll, pitch, yaw).numpy()[0].astype(np.float64)
+    mat = np.zeros(9)
+    mujoco.mju_quat2Mat(mat, q)
+    # extrinsic x-y-z = R_z(yaw) R_y(pitch) R_x(roll)
+    cx, sx, cy, sy, cz, sz = np.cos(0.3), np.sin(0.3), np.cos(-0.2), np.sin(-0.2), np.cos(1.1), np.sin(1.1)
+    rz = np.array([[cz, -sz, 0], [sz, cz, 0], [0, 0, 1]])
+    ry = np.array([[cy, 0, sy], [0, 1, 0], [-sy, 0, cy]])
+    rx = np.array([[1, 0, 0], [0, cx, -sx], [0, sx, cx]])
+    assert np.allclose(mat.reshape(3, 3), rz @ ry @ rx, atol=1e-6)
+    yaw_only = quat_from_euler_xyz(torch.zeros(1), torch.zeros(1), torch.tensor([2.0]))
+    assert torch.allclose(yaw_from_quat(yaw_only), torch.tensor([2.0]), atol=1e-6)
+    assert torch.allclose(quat_angle_error(torch.tensor([[1.0, 0, 0, 0]]), yaw_only), torch.tensor([2.0]), atol=1e-6)
