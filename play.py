@@ -51,6 +51,8 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument("--export", default=None, metavar="DIR",
                    help="write DIR/policy.pt (TorchScript) and DIR/policy.onnx and check them")
     p.add_argument("--json", default=None, metavar="FILE", help="also write the metrics to FILE as JSON")
+    p.add_argument("--save_slim", default=None, metavar="FILE",
+                   help="write the checkpoint to FILE without optimizer state, on the CPU (the form to commit)")
     p.add_argument("overrides", nargs="*", help="config overrides key.path=value")
     return p.parse_args(argv)
 
@@ -120,6 +122,10 @@ def play(task: Any, args: argparse.Namespace, checkpoint: Path | None) -> int:
     source = checkpoint if checkpoint is not None else "untrained policy (--random)"
     print(f"[{task.name}] {env.num_envs} envs on {env.device}, policy: {source}")
 
+    if args.save_slim and checkpoint is not None:
+        from contact_explicit.rl.runner import save_slim_checkpoint
+
+        print(f"wrote slim checkpoint {save_slim_checkpoint(checkpoint, args.save_slim)}")
     if args.export:
         if not export_policy(runner, policy, env, Path(args.export)):
             return 1

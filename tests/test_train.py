@@ -105,3 +105,17 @@ def test_nan_from_the_env_stops_training_with_the_culprit(tmp_path):
     with pytest.raises(ValueError, match="NaN in reward"):
         train.main(["--task", "Quadruped-Velocity", "--max_iterations", "1", "--log_root", str(tmp_path), *SMALL,
                     "env.rewards.broken={func: 'tests.test_train:nan_reward', weight: 1.0}"])
+
+
+def test_slim_checkpoint_plays_and_resumes(trained_run, tmp_path, capsys):
+    from contact_explicit.rl.runner import save_slim_checkpoint
+
+    _, run = trained_run
+    slim = save_slim_checkpoint(run / "model_1.pt", tmp_path / "slim.pt")
+    data = torch.load(slim, weights_only=False)
+    assert "optimizer_state_dict" not in data and data["infos"]["slim"] and data["infos"]["task"] == "Quadruped-Velocity"
+    assert slim.stat().st_size < (run / "model_1.pt").stat().st_size / 2
+    assert train.main(["--task", "Quadruped-Velocity", "--max_iterations", "3", "--log_root", str(tmp_path / "logs"),
+                       "--checkpoint", str(slim), *SMALL]) == 0
+    out = capsys.readouterr().out
+    assert "slim checkpoint" in out and "resumed from" in out

@@ -139,8 +139,26 @@ class Runner(OnPolicyRunner):
         os.replace(tmp, path)  # a crash mid-write never leaves a truncated checkpoint behind
 
     def load(self, path: str, load_cfg: dict | None = None, strict: bool = True, map_location: str | None = None) -> dict:
-        check_checkpoint(path, self.task_name, self.env, map_location=map_location or self.device)
+        infos = check_checkpoint(path, self.task_name, self.env, map_location=map_location or self.device)
+        if load_cfg is None and infos.get("slim"):
+            # A slim checkpoint has the networks but no optimizer state: Adam starts afresh.
+            load_cfg = {"actor": True, "critic": True, "optimizer": False, "iteration": True}
+            print(f"note: '{path}' is a slim checkpoint (no optimizer state); the optimizer starts afresh")
         return super().load(path, load_cfg, strict, map_location=map_location or self.device)
+
+
+def save_slim_checkpoint(src: str | os.PathLike, dst: str | os.PathLike) -> Path:
+    """Copy checkpoint ``src`` without optimizer state and with every tensor on the CPU: the
+    form committed to the repository (a third of the size; loads for play, export and resume)."""
+    data = torch.load(src, weights_only=False, map_location="cpu")
+    data.pop("optimizer_state_dict", None)
+    data.pop("rnd_optimizer_state_dict", None)
+    data["infos"] = {**(data.get("infos") or {}), "slim": True}
+    dst = Path(dst)
+    tmp = dst.with_name(dst.name + f".tmp{os.getpid()}")
+    torch.save(data, tmp)
+    os.replace(tmp, dst)
+    return dst
 
 
 def check_checkpoint(path: str | os.PathLike, task_name: str, env, map_location: str = "cpu") -> dict:
