@@ -1,5 +1,6 @@
 #!/bin/bash
-# Train a task for a wall-clock budget, keep only the newest checkpoint, then evaluate it; every
+# Train a task for a wall-clock budget, keep only the newest checkpoint (full, to resume; and slim,
+# to commit), then evaluate it; every
 # result lands flat under $OUT (the GPU machine's return folder) or ./out elsewhere. Made for the
 # device tool's 10-minute calls: a second call continues with RESUME=path/to/model_N.pt.
 #
@@ -19,4 +20,5 @@ cp "$LAST" "$OUT/$TASK.pt" && cp "$RUN"events.out.tfevents.* "$OUT/" 2>/dev/null
 rm -rf "$OUT/logs"
 echo "checkpoint: $LAST"
 python play.py --task "$TASK" --checkpoint "$OUT/$TASK.pt" --num_envs 1024 --steps "$EVAL_STEPS" \
-  --json "$OUT/eval_$TASK.json" env.observations.policy.enable_corruption=false "$@" 2>&1 | tail -30
+  --json "$OUT/eval_$TASK.json" --save_slim "$OUT/$TASK.slim.pt" env.observations.policy.enable_corruption=false \
+  "$@" 2>&1 | tail -30
