@@ -1,8 +1,8 @@
 #!/bin/bash
-# Train a task for a wall-clock budget, keep only the newest checkpoint (full, to resume; and slim,
-# to commit), then evaluate it; every
-# result lands flat under $OUT (the GPU machine's return folder) or ./out elsewhere. Made for the
-# device tool's 10-minute calls: a second call continues with RESUME=path/to/model_N.pt.
+# Train a task for a wall-clock budget, keep only the newest checkpoint (full, to resume; slim, to
+# commit), then evaluate it; every result lands flat under $OUT (the GPU machine's return folder)
+# or ./out elsewhere. Made for the device tool's 10-minute calls: a second call continues with
+# RESUME=path/to/model_N.pt.
 #
 #   bash benchmarks/gpu_train_eval.sh TASK NUM_ENVS TRAIN_SECONDS [EVAL_STEPS] [key=value ...]
 #   RESUME=.resume/model_500.pt bash benchmarks/gpu_train_eval.sh Quadruped-MultiGait 8192 480
