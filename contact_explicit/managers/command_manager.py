@@ -92,10 +92,14 @@ class CommandManager(ManagerBase):
             if not isinstance(term, CommandTerm):
                 raise TypeError(f"env.commands.{name}.func must be a CommandTerm class, got {term!r}")
 
-    def get(self, name: str) -> CommandTerm:
+    def get(self, name: str, kind: type | None = None) -> CommandTerm:
+        """The command term ``name``; with ``kind``, it must be an instance of that class."""
         if name not in self.terms:
             raise KeyError(f"unknown command '{name}'; valid: {', '.join(self.terms) or '(none)'}")
-        return self.terms[name]
+        term = self.terms[name]
+        if kind is not None and not isinstance(term, kind):
+            raise TypeError(f"command '{name}' is a {type(term).__name__}, not a {kind.__name__}")
+        return term
 
     def compute(self, dt: float) -> None:
         for term in self.terms.values():

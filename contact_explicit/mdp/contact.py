@@ -18,10 +18,7 @@ if TYPE_CHECKING:
 
 
 def _goal(env: "ManagerBasedRlEnv", command_name: str) -> ContactGoalBase:
-    term = env.command_manager.get(command_name)
-    if not isinstance(term, ContactGoalBase):
-        raise TypeError(f"command '{command_name}' is a {type(term).__name__}, not a contact-goal command")
-    return term
+    return env.command_manager.get(command_name, ContactGoalBase)
 
 
 def _distance(env: "ManagerBasedRlEnv", goal: ContactGoalBase) -> torch.Tensor:

@@ -17,10 +17,7 @@ if TYPE_CHECKING:
 
 
 def _pose_cmd(env: "ManagerBasedRlEnv", command_name: str) -> BimanualObjectCommand:
-    term = env.command_manager.get(command_name)
-    if not isinstance(term, BimanualObjectCommand):
-        raise TypeError(f"command '{command_name}' is a {type(term).__name__}, not a BimanualObjectCommand")
-    return term
+    return env.command_manager.get(command_name, BimanualObjectCommand)
 
 
 def _object(env: "ManagerBasedRlEnv", object_name: str):
