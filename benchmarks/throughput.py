@@ -69,6 +69,16 @@ def main(argv=None) -> int:
 
     for _ in range(10):
         env_step()
+    sync_note = ""
+    if device.startswith("cuda"):
+        # Prove the step path never waits for the GPU: torch raises on any synchronising call.
+        torch.cuda.set_sync_debug_mode("error")
+        try:
+            for _ in range(env.cfg.log_interval + 1):  # covers a log flush too
+                env_step()
+            sync_note = f"  (no host sync in {env.cfg.log_interval + 1} steps: torch sync debug mode 'error')"
+        finally:
+            torch.cuda.set_sync_debug_mode(0)
     t = _timed(env_step, args.env_steps, device)
     env_sps = n * args.env_steps / t
 
@@ -91,7 +101,7 @@ def main(argv=None) -> int:
     print(f"\n{task.name} on {gpu}, {n} envs, decimation {dec}")
     print(f"  raw physics (graph replay) : {raw_sps / 1e6:8.2f} M physics steps/s  "
           f"(= {raw_sps / dec / 1e6:.2f} M env steps/s at decimation {dec})")
-    print(f"  env step, all managers     : {env_sps / 1e6:8.3f} M env steps/s")
+    print(f"  env step, all managers     : {env_sps / 1e6:8.3f} M env steps/s{sync_note}")
     print(f"  training (rsl-rl PPO)      : {train_sps / 1e6:8.3f} M steps/s")
     print(f"  ratio env / (raw / dec)    : {ratio:8.3f}")
     overflow = env.sim.overflow_report()
