@@ -77,6 +77,8 @@ def main(argv=None) -> int:
             for _ in range(env.cfg.log_interval + 1):  # covers a log flush too
                 env_step()
             sync_note = f"  (no host sync in {env.cfg.log_interval + 1} steps: torch sync debug mode 'error')"
+        except RuntimeError as err:  # report, do not lose the rest of the measurement
+            sync_note = f"  (HOST SYNC in the step path: {str(err).splitlines()[0]})"
         finally:
             torch.cuda.set_sync_debug_mode(0)
     t = _timed(env_step, args.env_steps, device)
