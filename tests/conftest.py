@@ -18,3 +18,22 @@ def small_task(name: str = "Quadruped-Velocity", num_envs: int = 4, overrides: t
 def velocity_env():
     env = make_env(small_task(), device="cpu", verbose=False)
     yield env
+
+
+def train_and_play(tmp_path, task: str, num_envs: int, play_steps: int, warmup_steps: int = 2) -> dict:
+    """Train ``task`` one tiny iteration on the CPU, evaluate the checkpoint with play.py and
+    return its metrics."""
+    import json
+
+    import play
+    import train
+
+    assert train.main(["--task", task, "--num_envs", str(num_envs), "--max_iterations", "1", "--device", "cpu",
+                       "--log_root", str(tmp_path), "agent.num_steps_per_env=4",
+                       "agent.algorithm.num_mini_batches=2"]) == 0
+    (run,) = (tmp_path / task).iterdir()
+    out = tmp_path / "metrics.json"
+    assert play.main(["--task", task, "--checkpoint", str(run / "model_0.pt"), "--num_envs", "2",
+                      "--steps", str(play_steps), "--warmup_steps", str(warmup_steps), "--device", "cpu",
+                      "--json", str(out)]) == 0
+    return json.loads(out.read_text())["metrics"]

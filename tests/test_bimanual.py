@@ -14,7 +14,7 @@ from contact_explicit.sim import SceneCfg, build_scene
 from contact_explicit.sim.objects import ObjectCfg, TableCfg, contact_locations
 from contact_explicit.utils.config import ConfigError
 from contact_explicit.utils.math import quat_from_euler_xyz, quat_mul
-from tests.conftest import small_task
+from tests.conftest import small_task, train_and_play
 
 SHAPES = [("cuboid", [0.2, 0.2, 0.23]), ("cylinder", [0.06, 0.2]), ("sphere", [0.07])]
 
@@ -153,22 +153,9 @@ def test_one_hot_baseline_sees_task_and_size_not_contacts():
 
 
 def test_bimanual_trains_and_plays(tmp_path):
-    import json
-
-    import play
-    import train
-
-    assert train.main(["--task", "Humanoid-Bimanual-Repose", "--num_envs", "2", "--max_iterations", "1", "--device",
-                       "cpu", "--log_root", str(tmp_path), "agent.num_steps_per_env=4",
-                       "agent.algorithm.num_mini_batches=2"]) == 0
-    (run,) = (tmp_path / "Humanoid-Bimanual-Repose").iterdir()
-    out = tmp_path / "m.json"
-    assert play.main(["--task", "Humanoid-Bimanual-Repose", "--checkpoint", str(run / "model_0.pt"), "--num_envs", "2",
-                      "--steps", "40", "--warmup_steps", "2", "--device", "cpu", "--json", str(out)]) == 0
-    metrics = json.loads(out.read_text())["metrics"]
+    metrics = train_and_play(tmp_path, "Humanoid-Bimanual-Repose", num_envs=2, play_steps=40)
     assert 0.0 <= metrics["hamming_distance"] <= 1.0
     assert metrics["object_pos_error"] > 0.0 and 0.0 <= metrics["object_rot_error"] <= math.pi
-
 
 def test_repose_targets_lie_in_the_configured_ranges(bimanual_env):
     cmd = bimanual_env.command_manager.get("object_pose")

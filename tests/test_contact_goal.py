@@ -23,7 +23,7 @@ from contact_explicit.sim import SceneCfg, SimCfg, Simulation, build_scene
 from contact_explicit.sim.articulation import Articulation
 from contact_explicit.sim.scene import BoxCfg, TerrainCfg
 from contact_explicit.utils.config import ConfigError
-from tests.conftest import small_task
+from tests.conftest import small_task, train_and_play
 
 # (I_1, s, delta) -> phase
 PHASE_CASES = [
@@ -221,19 +221,7 @@ def test_contact_detection_on_known_scenes():
 
 
 def test_multigait_trains_and_reports_contact_metrics(tmp_path):
-    import json
-
-    import play
-    import train
-
-    assert train.main(["--task", "Quadruped-MultiGait", "--num_envs", "4", "--max_iterations", "1", "--device", "cpu",
-                       "--log_root", str(tmp_path), "agent.num_steps_per_env=4",
-                       "agent.algorithm.num_mini_batches=2"]) == 0
-    (run,) = (tmp_path / "Quadruped-MultiGait").iterdir()
-    out = tmp_path / "m.json"
-    assert play.main(["--task", "Quadruped-MultiGait", "--checkpoint", str(run / "model_0.pt"), "--num_envs", "2",
-                      "--steps", "30", "--warmup_steps", "2", "--device", "cpu", "--json", str(out)]) == 0
-    metrics = json.loads(out.read_text())["metrics"]
+    metrics = train_and_play(tmp_path, "Quadruped-MultiGait", num_envs=4, play_steps=30)
     assert 0.0 <= metrics["hamming_distance"] <= 1.0
     assert metrics["contact_location_error"] is None or metrics["contact_location_error"] >= 0.0
 

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import inspect
 from typing import TYPE_CHECKING, Any, ClassVar
 
@@ -103,7 +102,3 @@ class ManagerBase:
         title = f" {self.title} ({len(rows)} terms) "
         return "\n".join([title.center(len(line), "="), line, fmt(header), line, *map(fmt, rows), line])
 
-
-def params_of(cfg: TermCfg) -> dict:
-    """Term parameters as a plain dict (dataclass params flattened) for logging."""
-    return dataclasses.asdict(cfg.params) if dataclasses.is_dataclass(cfg.params) else dict(cfg.params)

@@ -60,7 +60,7 @@ class _Group(ManagerBase):
 
     def _compute_raw(self, term_name: str) -> torch.Tensor:
         cfg: ObservationTermCfg = self.cfgs[term_name]
-        key = self._keys.get(term_name) if hasattr(self, "_keys") else None
+        key = self._keys[term_name]
         if key is not None and key in self.shared:
             x = self.shared[key]
         else:

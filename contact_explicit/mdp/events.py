@@ -21,9 +21,15 @@ if TYPE_CHECKING:
 _POSE_KEYS = ("x", "y", "z", "roll", "pitch", "yaw")
 
 
+def range_bounds(ranges: dict[str, tuple[float, float]], keys: tuple[str, ...], device: str
+                 ) -> tuple[torch.Tensor, torch.Tensor]:
+    """Lower and upper bounds (len(keys),) of named ranges (missing keys: 0), built once per
+    distinct range set; an unknown key is a ConfigError naming the valid ones."""
+    return _bounds(tuple((k, tuple(v)) for k, v in ranges.items()), tuple(keys), device)
+
+
 @functools.lru_cache(maxsize=256)
 def _bounds(items: tuple, keys: tuple[str, ...], device: str) -> tuple[torch.Tensor, torch.Tensor]:
-    """Device tensors of the lower and upper bounds, built once per distinct range set."""
     ranges = dict(items)
     for k in ranges:
         if k not in keys:
@@ -35,7 +41,7 @@ def _bounds(items: tuple, keys: tuple[str, ...], device: str) -> tuple[torch.Ten
 
 def _uniform(env, ranges: dict[str, tuple[float, float]], keys=_POSE_KEYS) -> torch.Tensor:
     """(num_envs, len(keys)) samples; a key missing from ``ranges`` samples 0."""
-    lo, hi = _bounds(tuple((k, tuple(v)) for k, v in ranges.items()), tuple(keys), env.device)
+    lo, hi = range_bounds(ranges, keys, env.device)
     return torch.rand(env.num_envs, len(keys), device=env.device) * (hi - lo) + lo
 
 

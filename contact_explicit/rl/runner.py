@@ -14,7 +14,7 @@ import torch
 from rsl_rl.runners import OnPolicyRunner
 
 from contact_explicit.rl.agent_cfg import AgentCfg
-from contact_explicit.utils.config import ConfigError, resolve_callable, to_dict
+from contact_explicit.utils.config import ConfigError, resolve_callable
 
 
 def build_train_cfg(agent: AgentCfg) -> dict:
@@ -187,6 +187,3 @@ def make_env(task, device: str = "auto", verbose: bool = True):
     env_cls = resolve_callable(task.env_class, "task.env_class")
     return env_cls(task.env, device=device, verbose=verbose)
 
-
-def task_to_dict(task) -> dict:
-    return to_dict(task)

@@ -66,11 +66,6 @@ def quat_angle_error(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
     return 2.0 * torch.atan2(rel[..., 1:].norm(dim=-1), rel[..., 0].abs())
 
 
-def wrap_to_pi(angle: torch.Tensor) -> torch.Tensor:
-    """Wrap angles to [-pi, pi)."""
-    return torch.remainder(angle + torch.pi, 2 * torch.pi) - torch.pi
-
-
 def sample_uniform(low: float | torch.Tensor, high: float | torch.Tensor, shape, device) -> torch.Tensor:
     """Uniform samples in [low, high) of the given shape."""
     return torch.rand(shape, device=device) * (high - low) + low

@@ -25,6 +25,7 @@ import numpy as np
 import torch
 
 from contact_explicit.mdp.commands.contact_goal import ContactGoalBase
+from contact_explicit.mdp.events import range_bounds
 from contact_explicit.sim.objects import contact_locations
 from contact_explicit.utils.config import ConfigError
 from contact_explicit.utils.math import quat_angle_error, quat_apply, quat_from_euler_xyz, quat_mul
@@ -116,16 +117,11 @@ class BimanualObjectCommand(ContactGoalBase):
                                            np.array([r.direction for r in rays]), p.contact_offset))
         self.local_contacts = torch.tensor(np.stack(local), dtype=torch.float32, device=self.device)
 
-        def bounds(ranges, keys):
-            for k in ranges:
-                if k not in keys:
-                    raise ConfigError(f"{name}: unknown range key '{k}'; valid: {', '.join(keys)}")
-            lo = torch.tensor([ranges.get(k, (0.0, 0.0))[0] for k in keys], device=self.device)
-            hi = torch.tensor([ranges.get(k, (0.0, 0.0))[1] for k in keys], device=self.device)
-            return lo, hi
-
-        self._pos_lo, self._pos_hi = bounds(p.pos_range, ("x", "y", "z"))
-        self._rot_lo, self._rot_hi = bounds(p.rot_range, ("roll", "pitch", "yaw"))
+        try:
+            self._pos_lo, self._pos_hi = range_bounds(p.pos_range, ("x", "y", "z"), self.device)
+            self._rot_lo, self._rot_hi = range_bounds(p.rot_range, ("roll", "pitch", "yaw"), self.device)
+        except ConfigError as err:
+            raise ConfigError(f"{name}: {err}") from None
         self._build_target_bank(p.target_bank_size)
 
         N, dev = self.num_envs, self.device

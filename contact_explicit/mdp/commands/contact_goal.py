@@ -29,7 +29,7 @@ import torch
 from contact_explicit.managers.command_manager import CommandTerm
 from contact_explicit.mdp.commands.gaits import GaitTable
 from contact_explicit.utils.config import ConfigError
-from contact_explicit.utils.math import quat_apply_inverse, yaw_from_quat
+from contact_explicit.utils.math import quat_apply_inverse, sample_uniform, yaw_from_quat
 
 
 def foothold_positions(n_land: torch.Tensor, theta0: torch.Tensor, origin: torch.Tensor, heading: torch.Tensor,
@@ -257,7 +257,7 @@ class ContactGoalCommand(ContactGoalBase):
     # ---------------------------------------------------------------------------------------
 
     def _uniform(self, rng: tuple[float, float], *shape) -> torch.Tensor:
-        return torch.rand(self.num_envs, *shape, device=self.device) * (rng[1] - rng[0]) + rng[0]
+        return sample_uniform(rng[0], rng[1], (self.num_envs, *shape), self.device)
 
     def _sample_gait(self, mask: torch.Tensor) -> None:
         new = torch.multinomial(self._gait_probs, self.num_envs, replacement=True)
