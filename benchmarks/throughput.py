@@ -6,11 +6,17 @@
 4. the ratio env steps/s / (raw physics steps/s / decimation): 1.0 means the managers are free.
 
     python benchmarks/throughput.py --task Quadruped-Velocity --num_envs 8192
+
+``--train_variant NAME:key=value,...`` (repeatable) also times training with those agent
+settings on the same env, e.g. ``bf16:agent.algorithm.use_mixed_precision=true``, so that the
+figures of all variants come from one run on one device.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
+import io
 import json
 import sys
 import time
@@ -43,6 +49,8 @@ def main(argv=None) -> int:
     p.add_argument("--physics_reps", type=int, default=200, help="env-steps worth of physics replays")
     p.add_argument("--env_steps", type=int, default=200)
     p.add_argument("--train_iterations", type=int, default=5)
+    p.add_argument("--train_variant", action="append", default=[], metavar="NAME:key=value,...",
+                   help="also time training with these agent.* overrides (repeatable)")
     p.add_argument("--json", default=None, help="also write the figures to this JSON file")
     p.add_argument("overrides", nargs="*")
     args = p.parse_args(argv)
@@ -85,26 +93,43 @@ def main(argv=None) -> int:
     env_sps = n * args.env_steps / t
 
     # 3. Training: rsl-rl collection + PPO update (no logging).
-    task.env.log_interval = task.agent.num_steps_per_env
-    runner = Runner(env, task.agent, task.name, log_dir=None, device=device)
-    runner.learn(1)  # warm-up: allocations, cuDNN autotune
-    _sync(device)
-    t0 = time.perf_counter()
-    runner.learn(args.train_iterations)
-    _sync(device)
-    train_sps = n * task.agent.num_steps_per_env * args.train_iterations / (time.perf_counter() - t0)
+    env.cfg.log_interval = task.agent.num_steps_per_env
+    variants = {"default": task.agent}
+    for spec in args.train_variant:
+        vname, _, keys = spec.partition(":")
+        keys = [k for k in keys.split(",") if k]
+        if not vname or not keys or any(not k.startswith("agent.") or "=" not in k for k in keys):
+            p.error(f"--train_variant '{spec}': expected NAME:agent.key=value[,agent.key=value...]")
+        variants[vname] = load_task(args.task, [*args.overrides, *keys]).agent
+    train_sps_of: dict[str, float] = {}
+    for vname, agent in variants.items():
+        with contextlib.redirect_stdout(io.StringIO()):  # rsl-rl prints the model summaries
+            runner = Runner(env, agent, task.name, log_dir=None, device=device)
+        runner.learn(1)  # warm-up: allocations, cuDNN autotune
+        _sync(device)
+        t0 = time.perf_counter()
+        runner.learn(args.train_iterations)
+        _sync(device)
+        train_sps_of[vname] = n * agent.num_steps_per_env * args.train_iterations / (time.perf_counter() - t0)
+        del runner
+    train_sps = train_sps_of["default"]
 
     ratio = env_sps / (raw_sps / dec)
     figures = {
         "task": task.name, "device": gpu, "num_envs": n, "decimation": dec,
         "physics_steps_per_s": raw_sps, "env_steps_per_s": env_sps, "train_steps_per_s": train_sps,
         "env_to_physics_ratio": ratio,
+        "train_steps_per_s_variants": {k: v for k, v in train_sps_of.items() if k != "default"},
+        "train_variants": {spec.partition(":")[0]: spec.partition(":")[2] for spec in args.train_variant},
     }
     print(f"\n{task.name} on {gpu}, {n} envs, decimation {dec}")
     print(f"  raw physics (graph replay) : {raw_sps / 1e6:8.2f} M physics steps/s  "
           f"(= {raw_sps / dec / 1e6:.2f} M env steps/s at decimation {dec})")
     print(f"  env step, all managers     : {env_sps / 1e6:8.3f} M env steps/s{sync_note}")
     print(f"  training (rsl-rl PPO)      : {train_sps / 1e6:8.3f} M steps/s")
+    for vname, sps in train_sps_of.items():
+        if vname != "default":
+            print(f"  training, variant {vname:9s}: {sps / 1e6:8.3f} M steps/s  ({sps / train_sps:.2f} x default)")
     print(f"  ratio env / (raw / dec)    : {ratio:8.3f}")
     overflow = env.sim.overflow_report()
     if overflow:

@@ -249,3 +249,45 @@ def test_foothold_heights_follow_the_terrain():
     p = foothold_positions(torch.zeros(1, 2, dtype=torch.long), torch.zeros(1), torch.zeros(1, 2), torch.zeros(1),
                            torch.zeros(1), torch.zeros(1), torch.tensor([2]), 0.35, local, 0.022, terrain)
     assert torch.allclose(p[0, :, 2], torch.tensor([0.022, 0.122]))
+
+
+class _FlailPolicy:
+    """Large random actions (feet lift and land at random), no recurrent state."""
+
+    def __init__(self, num_actions: int):
+        self.num_actions = num_actions
+
+    def __call__(self, obs):
+        return 2.0 * torch.rand(obs.batch_size[0], self.num_actions) - 1.0
+
+    def reset(self, dones=None):
+        pass
+
+
+def test_evaluation_reports_each_gait():
+    from contact_explicit.rl.evaluate import evaluate
+
+    torch.manual_seed(5)
+    env = make_env(small_task("Quadruped-MultiGait", 6), device="cpu", verbose=False)
+    g = env.command_manager.get("contact_goal")
+    g.gait.copy_(torch.tensor([0, 0, 1, 2, 3, 4]))   # trot twice, then pace, bound, jump, crawl
+    warmup, steps = 26, 34
+    ham = torch.zeros(6, dtype=torch.float64)
+    n = torch.zeros(6, dtype=torch.float64)
+    wanted = {}
+
+    def check(step, evaluator):
+        # The goal the policy acts on in the next step is the one the command holds now.
+        if step > warmup + 1:   # the evaluator measures after warmup_steps = warmup + 1
+            valid = (env.episode_length_buf >= 25).double()
+            ham.add_((wanted["prev"] != env.robot.ee_contact).double().mean(dim=1) * valid)
+            n.add_(valid)
+        wanted["prev"] = g.indicator.clone()
+
+    metrics = evaluate(env, _FlailPolicy(env.num_actions), steps=steps, warmup_steps=warmup + 1, callback=check)
+    assert n.sum() > 0 and len(set(ham.tolist())) > 2   # per-step mismatches vary: a real check
+    for gait, envs in {"trot": [0, 1], "pace": [2], "bound": [3], "jump": [4], "crawl": [5]}.items():
+        expected = float(ham[envs].sum() / n[envs].sum())
+        assert metrics[f"{gait}/hamming_distance"] == pytest.approx(expected, abs=1e-9), gait
+        assert math.isnan(metrics[f"{gait}/fall_rate"]) or 0.0 <= metrics[f"{gait}/fall_rate"] <= 1.0
+    assert metrics["hamming_distance"] == pytest.approx(float(ham.sum() / n.sum()), abs=1e-9)

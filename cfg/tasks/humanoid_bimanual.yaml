@@ -102,7 +102,7 @@ env:
 
 agent:
   num_steps_per_env: 24
-  max_iterations: 2000
+  max_iterations: 1000
   save_interval: 100
   obs_groups: {actor: [policy], critic: [critic]}
   algorithm:
@@ -118,7 +118,7 @@ agent:
     use_clipped_value_loss: true
     entropy_coef: 0.01
     entropy_coef_final: 0.001
-    entropy_decay_updates: 1500
+    entropy_decay_updates: 800
     max_grad_norm: 1.0
   actor:
     class_name: RNNModel

@@ -16,7 +16,9 @@ Two kinds of metrics come out of :func:`evaluate`:
   and for object-pose goals ``object_pos_error`` (m) and ``object_rot_error`` (rad);
   plus ``fall_rate`` (share of finished episodes that ended by a failure, not a time-out),
   ``fall_fraction_started`` (falls per episode started, unfinished ones counted as not fallen)
-  and ``episodes``.
+  and ``episodes``. Contact-goal commands with groups (``eval_groups()``: the gait of each env, or
+  the bimanual task) also get these per group, keyed ``<group>/<metric>`` (e.g.
+  ``trot/hamming_distance``, ``reorient/object_rot_error``, ``bound/fall_rate``).
 
 Usage::
 
@@ -66,6 +68,10 @@ class Evaluator:
     the env under inference mode afterwards too.
     """
 
+    #: Rows of the per-group sums: valid env-steps, Hamming sum, contact-location error sum and
+    #: count, object position and rotation error sums, finished episodes, falls.
+    GROUP_SUMS = ("steps", "hamming", "loc_err", "loc_count", "pos_err", "rot_err", "episodes", "falls")
+
     def __init__(self, env: Any, policy: Policy, warmup_steps: int = 50, min_episode_steps: int = 25):
         if warmup_steps < 0:
             raise ValueError(f"warmup_steps must be >= 0, got {warmup_steps}")
@@ -93,6 +99,16 @@ class Evaluator:
         # Object-pose goals (manipulation): summed position and rotation errors over valid env-steps.
         self._pose_sums = {name: (zero(), zero()) for name, t in self.goal_terms.items() if hasattr(t, "pos_error")}
         self._goal_steps = zero()
+        # Per group (gait or task) of each contact-goal term with groups: a (len(GROUP_SUMS), groups)
+        # block of sums, in GROUP_SUMS order.
+        self._groups: dict[str, list[str]] = {}
+        self._group_sums: dict[str, torch.Tensor] = {}
+        for name, term in self.goal_terms.items():
+            groups = term.eval_groups()
+            if groups is not None and len(groups[1]) > 1:
+                self._groups[name] = list(groups[1])
+                self._group_sums[name] = torch.zeros(len(self.GROUP_SUMS), len(groups[1]),
+                                                     dtype=torch.float64, device=device)
         self._episodes = zero()
         self._falls = zero()
         # extras["log"] accumulators: episode keys -> (sum of value * episodes, episodes);
@@ -120,6 +136,8 @@ class Evaluator:
         # commands' own metrics also compare the pre-resampling command with the new velocity.
         commands = {name: term.command.clone() for name, term in self.velocity_terms.items()}
         goals = {name: (t.indicator.clone(), t.location.clone()) for name, t in self.goal_terms.items()}
+        # Group of each env for the step it acts in (a reset may draw a new one).
+        group_of = {name: self.goal_terms[name].eval_groups()[0].clone() for name in self._groups}
         obs, _, dones, extras = env.step(actions)
         self.policy.reset(dones)  # type: ignore[attr-defined]
         self._obs = obs
@@ -129,9 +147,11 @@ class Evaluator:
         n_done = done.sum().to(torch.float64)
         self._episodes += n_done
         # time_outs already excludes failures in the same step; a done env that did not time out fell.
-        self._falls += (done & env.termination_manager.terminated & ~extras["time_outs"].bool()).sum()
+        fell = done & env.termination_manager.terminated & ~extras["time_outs"].bool()
+        self._falls += fell.sum()
+        measure = self.steps_done > self.warmup_steps
 
-        if self.steps_done > self.warmup_steps and self.velocity_terms:
+        if measure and self.velocity_terms:
             # Reset envs have episode_length_buf 0 here, so they drop out too.
             valid = (env.episode_length_buf >= self.min_episode_steps).to(torch.float64)
             self._vel_count += valid.sum()
@@ -142,20 +162,32 @@ class Evaluator:
                 xy_sum += ((cmd[:, :2] - v_xy).norm(dim=1).to(torch.float64) * valid).sum()
                 yaw_sum += ((cmd[:, 2] - w_z).abs().to(torch.float64) * valid).sum()
 
-        if self.steps_done > self.warmup_steps and self.goal_terms:
-            valid = env.episode_length_buf >= self.min_episode_steps
+        if self.goal_terms:
+            f64 = torch.float64
+            valid = (env.episode_length_buf >= self.min_episode_steps) & measure
             self._goal_steps += valid.sum()
             contact, feet = env.robot.ee_contact, env.robot.ee_pos_w
+            zeros = torch.zeros(env.num_envs, dtype=f64, device=env.device)
             for name, (wanted, location) in goals.items():
-                ham, err, count = self._goal_sums[name]
-                ham += ((wanted != contact).to(torch.float64).mean(dim=1) * valid).sum()
-                both = wanted & contact & valid[:, None]
-                err += ((location - feet).norm(dim=-1).to(torch.float64) * both).sum()
-                count += both.sum()
-            for name, (pos_sum, rot_sum) in self._pose_sums.items():
                 term = self.goal_terms[name]
-                pos_sum += (term.pos_error.to(torch.float64) * valid).sum()
-                rot_sum += (term.rot_error.to(torch.float64) * valid).sum()
+                ham_e = (wanted != contact).to(f64).mean(dim=1) * valid
+                both = wanted & contact & valid[:, None]
+                err_e = ((location - feet).norm(dim=-1).to(f64) * both).sum(dim=1)
+                count_e = both.sum(dim=1).to(f64)
+                ham, err, count = self._goal_sums[name]
+                ham += ham_e.sum()
+                err += err_e.sum()
+                count += count_e.sum()
+                pos_e = rot_e = zeros
+                if name in self._pose_sums:
+                    pos_e, rot_e = term.pos_error.to(f64) * valid, term.rot_error.to(f64) * valid
+                    pos_sum, rot_sum = self._pose_sums[name]
+                    pos_sum += pos_e.sum()
+                    rot_sum += rot_e.sum()
+                if name in self._groups:
+                    rows = torch.stack([valid.to(f64), ham_e, err_e, count_e, pos_e, rot_e, done.to(f64), fell.to(f64)])
+                    one_hot = torch.nn.functional.one_hot(group_of[name], len(self._groups[name])).to(f64)
+                    self._group_sums[name] += rows @ one_hot
 
         for key, value in (extras.get("log") or {}).items():
             value = torch.as_tensor(value, device=env.device).to(torch.float64).mean()
@@ -188,6 +220,17 @@ class Evaluator:
             suffix = "" if single_goal else f"/{name}"
             out[f"object_pos_error{suffix}"] = ratio(pos_sum, self._goal_steps)
             out[f"object_rot_error{suffix}"] = ratio(rot_sum, self._goal_steps)
+        for name, names in self._groups.items():
+            prefix = "" if single_goal else f"{name}/"
+            sums = dict(zip(self.GROUP_SUMS, self._group_sums[name].unbind(0)))
+            for g, group in enumerate(names):
+                out[f"{prefix}{group}/hamming_distance"] = ratio(sums["hamming"][g], sums["steps"][g])
+                out[f"{prefix}{group}/contact_location_error"] = ratio(sums["loc_err"][g], sums["loc_count"][g])
+                if name in self._pose_sums:
+                    out[f"{prefix}{group}/object_pos_error"] = ratio(sums["pos_err"][g], sums["steps"][g])
+                    out[f"{prefix}{group}/object_rot_error"] = ratio(sums["rot_err"][g], sums["steps"][g])
+                out[f"{prefix}{group}/fall_rate"] = ratio(sums["falls"][g], sums["episodes"][g])
+                out[f"{prefix}{group}/episodes"] = float(sums["episodes"][g])
         out["fall_rate"] = ratio(self._falls, self._episodes)
         # Episodes started = one per env plus one per reset; unfinished ones count as not fallen.
         out["fall_fraction_started"] = ratio(self._falls, self._episodes + self.env.num_envs)

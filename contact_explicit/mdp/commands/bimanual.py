@@ -152,6 +152,10 @@ class BimanualObjectCommand(ContactGoalBase):
         """(num_envs, num_tasks) one-hot task id, for the one-hot baseline."""
         return torch.nn.functional.one_hot(self.task, len(TASKS)).float()
 
+    def eval_groups(self) -> tuple[torch.Tensor, list[str]]:
+        """Each environment's task (repose or reorient)."""
+        return self.task, list(TASKS)
+
     def _rest(self) -> tuple[torch.Tensor, torch.Tensor]:
         n = self.num_envs
         return self.object.default_pos.expand(n, 3), self.object.default_quat.expand(n, 4)

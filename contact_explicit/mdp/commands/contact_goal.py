@@ -106,6 +106,11 @@ class ContactGoalBase(CommandTerm):
         self.duration.copy_(torch.where(mask, new, self.duration))
         self.time_left_contact.copy_(torch.where(mask, new, self.time_left_contact))
 
+    def eval_groups(self) -> tuple[torch.Tensor, list[str]] | None:
+        """Per-environment group id (num_envs,) and the group names, so that evaluation can report
+        metrics per gait or per task; None when the command has no groups."""
+        return None
+
     @property
     def phases(self) -> dict[str, torch.Tensor]:
         """Reach / hold / detach masks, (num_envs, num_ee) bool each."""
@@ -255,6 +260,10 @@ class ContactGoalCommand(ContactGoalBase):
     # ---------------------------------------------------------------------------------------
     # Sampling
     # ---------------------------------------------------------------------------------------
+
+    def eval_groups(self) -> tuple[torch.Tensor, list[str]]:
+        """Each environment's gait."""
+        return self.gait, self.gait_table.names
 
     def _uniform(self, rng: tuple[float, float], *shape) -> torch.Tensor:
         return sample_uniform(rng[0], rng[1], (self.num_envs, *shape), self.device)
