@@ -320,6 +320,7 @@ def write_json(path: Path, metrics: dict[str, float], task_name: str, checkpoint
         "num_envs": args.num_envs,
         "steps": args.steps,
         "warmup_steps": args.warmup_steps,
+        "overrides": list(args.overrides),
         "metrics": {k: (None if math.isnan(v) else v) for k, v in metrics.items()},
     }
     path.parent.mkdir(parents=True, exist_ok=True)

@@ -1,0 +1,62 @@
+"""Markdown table of an evaluation written by ``play.py --json``: one row per group (gait or
+bimanual task, from the ``<group>/<metric>`` keys) and one row over all environments.
+
+    python benchmarks/results_table.py docs/data/quadruped_multigait_eval_h100.json
+    python benchmarks/results_table.py eval.json --metrics object_pos_error,object_rot_error,fall_rate
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+DEFAULT_METRICS = ("hamming_distance", "contact_location_error", "fall_rate", "episodes")
+
+
+def rows_of(metrics: dict[str, float | None], names: list[str]) -> list[tuple[str, list[float | None]]]:
+    """(group, values) per group found in ``metrics``, then ("all", values)."""
+    groups: list[str] = []
+    for key in metrics:
+        group, sep, metric = key.rpartition("/")
+        if sep and metric in names and "/" not in group and group not in groups and not key.startswith(
+                ("Episode", "Metrics/", "Sim/", "Curriculum/")):
+            groups.append(group)
+    rows = [(g, [metrics.get(f"{g}/{m}") for m in names]) for g in groups]
+    rows.append(("all", [metrics.get(m) for m in names]))
+    return rows
+
+
+def fmt(value: float | None) -> str:
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return "-"
+    return f"{value:.0f}" if float(value).is_integer() and abs(value) >= 1 else f"{value:.4f}"
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("json", type=Path)
+    p.add_argument("--metrics", default=",".join(DEFAULT_METRICS), help="comma-separated metric names")
+    args = p.parse_args(argv)
+    if not args.json.is_file():
+        p.error(f"no such file: '{args.json}'")
+    data = json.loads(args.json.read_text())
+    metrics = data.get("metrics")
+    if not isinstance(metrics, dict):
+        p.error(f"'{args.json}' has no 'metrics' mapping: is it a play.py --json file?")
+    names = [m for m in args.metrics.split(",") if m]
+    missing = [m for m in names if m not in metrics]
+    if missing:
+        valid = sorted(k for k in metrics if "/" not in k)
+        p.error(f"metric(s) {missing} not in '{args.json}'; valid: {', '.join(valid)}")
+    print(f"| group | {' | '.join(names)} |")
+    print("|---|" + "---:|" * len(names))
+    for group, values in rows_of(metrics, names):
+        print(f"| {group} | {' | '.join(fmt(v) for v in values)} |")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,27 @@
+"""benchmarks/results_table.py: per-group rows from play.py's JSON metrics."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+import results_table  # noqa: E402
+
+
+def test_rows_per_group_then_all(tmp_path, capsys):
+    metrics = {"hamming_distance": 0.2, "fall_rate": 0.0, "trot/hamming_distance": 0.1, "trot/fall_rate": 0.0,
+               "jump/hamming_distance": 0.3, "jump/fall_rate": None, "Metrics/contact_goal/hamming_distance": 0.5}
+    rows = results_table.rows_of(metrics, ["hamming_distance", "fall_rate"])
+    assert rows == [("trot", [0.1, 0.0]), ("jump", [0.3, None]), ("all", [0.2, 0.0])]
+    path = tmp_path / "eval.json"
+    path.write_text(json.dumps({"metrics": metrics}))
+    assert results_table.main([str(path), "--metrics", "hamming_distance,fall_rate"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[2] == "| trot | 0.1000 | 0.0000 |" and out[3] == "| jump | 0.3000 | - |"
+    with pytest.raises(SystemExit):
+        results_table.main([str(path), "--metrics", "no_such_metric"])
+    assert "metric(s) ['no_such_metric'] not in" in capsys.readouterr().err
