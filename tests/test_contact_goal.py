@@ -291,3 +291,37 @@ def test_evaluation_reports_each_gait():
         assert metrics[f"{gait}/hamming_distance"] == pytest.approx(expected, abs=1e-9), gait
         assert math.isnan(metrics[f"{gait}/fall_rate"]) or 0.0 <= metrics[f"{gait}/fall_rate"] <= 1.0
     assert metrics["hamming_distance"] == pytest.approx(float(ham.sum() / n.sum()), abs=1e-9)
+
+
+def test_evaluation_per_episode_mean_and_standard_error():
+    from contact_explicit.rl.evaluate import evaluate
+
+    torch.manual_seed(6)
+    env = make_env(small_task("Quadruped-MultiGait", 4, ("env.episode_length_s=0.7",)), device="cpu", verbose=False)
+    g = env.command_manager.get("contact_goal")
+    run_ham = torch.zeros(4, dtype=torch.float64)
+    run_n = torch.zeros(4, dtype=torch.float64)
+    episodes: list[float] = []
+    state = {}
+
+    def check(step, evaluator):   # warmup_steps=0: every step counts
+        if "prev" in state:
+            valid = (env.episode_length_buf >= 25).double()
+            run_ham.add_((state["prev"] != env.robot.ee_contact).double().mean(dim=1) * valid)
+            run_n.add_(valid)
+            ended = (env.episode_length_buf == 0) & (run_n > 0)   # reset in this step
+            episodes.extend((run_ham[ended] / run_n[ended]).tolist())
+            run_ham[env.episode_length_buf == 0] = 0.0
+            run_n[env.episode_length_buf == 0] = 0.0
+        state["prev"] = g.indicator.clone()
+
+    # 35-step episodes, 80 steps: every env finishes two (the first step has no "prev": the
+    # evaluator's first measured step needs episode step 25 anyway).
+    metrics = evaluate(env, _FlailPolicy(env.num_actions), steps=80, warmup_steps=0, callback=check)
+    ep = torch.tensor(episodes, dtype=torch.float64)
+    assert len(episodes) == metrics["measured_episodes"] == 8
+    assert metrics["hamming_distance_episode_mean"] == pytest.approx(float(ep.mean()), abs=1e-9)
+    assert metrics["hamming_distance_episode_se"] == pytest.approx(float(ep.std() / math.sqrt(len(ep))), abs=1e-9)
+    gaits = g.gait_table.names
+    assert sum(metrics[f"{n}/measured_episodes"] for n in gaits) == 8
+    assert 0.0 <= metrics["goals_at_least_4_share"] <= 1.0

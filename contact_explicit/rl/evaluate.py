@@ -19,6 +19,12 @@ Two kinds of metrics come out of :func:`evaluate`:
   and ``episodes``. Contact-goal commands with groups (``eval_groups()``: the gait of each env, or
   the bimanual task) also get these per group, keyed ``<group>/<metric>`` (e.g.
   ``trot/hamming_distance``, ``reorient/object_rot_error``, ``bound/fall_rate``).
+* Per-episode statistics of contact-goal commands, over the episodes that ended during the
+  rollout (``measured_episodes``), overall and per group: ``<metric>_episode_mean`` and
+  ``<metric>_episode_se`` (standard error of the mean over episodes) of each episode's mean
+  Hamming distance, contact-location error, object position and rotation error, and of its
+  number of goals reached; ``goals_at_least_<k>_share``, the share of episodes that reached at
+  least ``k`` goals (``goals_at_least``, default 4).
 
 Usage::
 
@@ -72,7 +78,12 @@ class Evaluator:
     #: count, object position and rotation error sums, finished episodes, falls.
     GROUP_SUMS = ("steps", "hamming", "loc_err", "loc_count", "pos_err", "rot_err", "episodes", "falls")
 
-    def __init__(self, env: Any, policy: Policy, warmup_steps: int = 50, min_episode_steps: int = 25):
+    #: Per-episode metrics whose mean and standard error over finished episodes are reported.
+    EPISODE_METRICS = ("hamming_distance", "contact_location_error", "object_pos_error", "object_rot_error",
+                       "goals_reached")
+
+    def __init__(self, env: Any, policy: Policy, warmup_steps: int = 50, min_episode_steps: int = 25,
+                 goals_at_least: int = 4):
         if warmup_steps < 0:
             raise ValueError(f"warmup_steps must be >= 0, got {warmup_steps}")
         self.env = env
@@ -80,6 +91,7 @@ class Evaluator:
         self.warmup_steps = int(warmup_steps)
         self.min_episode_steps = int(min_episode_steps)
         self.steps_done = 0
+        self.goals_at_least = int(goals_at_least)
         self._saved_log_interval = env.cfg.log_interval
         device = env.device
         zero = lambda: torch.zeros((), dtype=torch.float64, device=device)  # noqa: E731
@@ -111,6 +123,15 @@ class Evaluator:
                                                      dtype=torch.float64, device=device)
         self._episodes = zero()
         self._falls = zero()
+        # Per-episode statistics of each contact-goal term: running sums of the episode in progress,
+        # (num_envs, 7) = valid steps, Hamming, location error and count, position and rotation error,
+        # goals reached; and over finished episodes, per metric (EPISODE_METRICS, plus the share with
+        # at least ``goals_at_least`` goals) the count, sum and sum of squares of the episode values,
+        # per group and over all (last column): (len(EPISODE_METRICS) + 1, 3, groups + 1).
+        N = env.num_envs
+        self._ep_run = {name: torch.zeros(N, 7, dtype=torch.float64, device=device) for name in self.goal_terms}
+        self._ep_stats = {name: torch.zeros(len(self.EPISODE_METRICS) + 1, 3, len(self._groups.get(name, ())) + 1,
+                                            dtype=torch.float64, device=device) for name in self.goal_terms}
         # extras["log"] accumulators: episode keys -> (sum of value * episodes, episodes);
         # other keys -> (sum of values, number of log events).
         self._log_sums: dict[str, tuple[torch.Tensor, torch.Tensor]] = {}
@@ -184,10 +205,18 @@ class Evaluator:
                     pos_sum, rot_sum = self._pose_sums[name]
                     pos_sum += pos_e.sum()
                     rot_sum += rot_e.sum()
+                # Columns: this env's group (if the term has groups), then "all".
+                member = torch.ones(env.num_envs, 1, dtype=f64, device=env.device)
                 if name in self._groups:
                     rows = torch.stack([valid.to(f64), ham_e, err_e, count_e, pos_e, rot_e, done.to(f64), fell.to(f64)])
                     one_hot = torch.nn.functional.one_hot(group_of[name], len(self._groups[name])).to(f64)
                     self._group_sums[name] += rows @ one_hot
+                    member = torch.cat([one_hot, member], dim=1)
+                run = self._ep_run[name]
+                run += torch.stack([valid.to(f64), ham_e, err_e, count_e, pos_e, rot_e,
+                                    term.goal_reached.to(f64)], dim=1)
+                self._close_episodes(name, done & (run[:, 0] > 0), member)
+                run.masked_fill_(done[:, None], 0.0)
 
         for key, value in (extras.get("log") or {}).items():
             value = torch.as_tensor(value, device=env.device).to(torch.float64).mean()
@@ -197,6 +226,19 @@ class Evaluator:
                 acc = self._log_sums[key] = (torch.zeros_like(value), torch.zeros_like(value))
             acc[0].add_(value * n_done if weighted else value)
             acc[1].add_(n_done if weighted else 1.0)
+
+    def _close_episodes(self, name: str, closed: torch.Tensor, member: torch.Tensor) -> None:
+        """Add the episodes of term ``name`` that ended (``closed``, (num_envs,)) to its statistics;
+        ``member`` (num_envs, groups + 1) says which columns each env counts in."""
+        run = self._ep_run[name]
+        steps = run[:, 0].clamp(min=1.0)
+        has_loc = closed & (run[:, 3] > 0)
+        values = torch.stack([run[:, 1] / steps, run[:, 2] / run[:, 3].clamp(min=1.0), run[:, 4] / steps,
+                              run[:, 5] / steps, run[:, 6], (run[:, 6] >= self.goals_at_least).to(run.dtype)])
+        counted = torch.stack([closed, has_loc, closed, closed, closed, closed]).to(run.dtype)  # (M, N)
+        v = values * counted
+        # (M, 3, N) @ (N, G+1): count, sum, sum of squares per metric and column.
+        self._ep_stats[name] += torch.stack([counted, v, v * values], dim=1) @ member
 
     def result(self) -> dict[str, float]:
         """Metrics so far (NaN where nothing was measured yet, e.g. no finished episode)."""
@@ -231,6 +273,25 @@ class Evaluator:
                     out[f"{prefix}{group}/object_rot_error"] = ratio(sums["rot_err"][g], sums["steps"][g])
                 out[f"{prefix}{group}/fall_rate"] = ratio(sums["falls"][g], sums["episodes"][g])
                 out[f"{prefix}{group}/episodes"] = float(sums["episodes"][g])
+        names_out = [*self.EPISODE_METRICS, f"goals_at_least_{self.goals_at_least}"]
+        for name, stats in self._ep_stats.items():
+            prefix = "" if single_goal else f"{name}/"
+            columns = [*(f"{g}/" for g in self._groups.get(name, ())), ""]
+            has_pose = name in self._pose_sums
+            for c, column in enumerate(columns):
+                for m, metric in enumerate(names_out):
+                    if metric.startswith("object_") and not has_pose:
+                        continue
+                    n, s1, s2 = (float(x) for x in stats[m, :, c])
+                    key = f"{prefix}{column}{metric}"
+                    if metric.startswith("goals_at_least"):
+                        out[f"{key}_share"] = s1 / n if n > 0 else math.nan
+                        continue
+                    mean = s1 / n if n > 0 else math.nan
+                    var = (s2 - n * mean * mean) / (n - 1) if n > 1 else math.nan
+                    out[f"{key}_episode_mean"] = mean
+                    out[f"{key}_episode_se"] = math.sqrt(max(var, 0.0) / n) if n > 1 else math.nan
+                out[f"{prefix}{column}measured_episodes"] = float(stats[0, 0, c])
         out["fall_rate"] = ratio(self._falls, self._episodes)
         # Episodes started = one per env plus one per reset; unfinished ones count as not fallen.
         out["fall_fraction_started"] = ratio(self._falls, self._episodes + self.env.num_envs)
