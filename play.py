@@ -328,5 +328,8 @@ def write_json(path: Path, metrics: dict[str, float], task_name: str, checkpoint
 
 
 if __name__ == "__main__":
-    os.environ.setdefault("NCCL_NVLS_ENABLE", "0")
+    from contact_explicit.rl.distributed import NCCL_DEFAULTS
+
+    for key, value in NCCL_DEFAULTS.items():
+        os.environ.setdefault(key, value)
     sys.exit(main())

@@ -117,5 +117,8 @@ def train(task, args) -> int:
 
 
 if __name__ == "__main__":
-    os.environ.setdefault("NCCL_NVLS_ENABLE", "0")
+    from contact_explicit.rl.distributed import NCCL_DEFAULTS
+
+    for key, value in NCCL_DEFAULTS.items():
+        os.environ.setdefault(key, value)
     sys.exit(main())

@@ -18,6 +18,7 @@ def test_each_rank_gets_its_gpu_and_seed_and_only_rank_0_writes():
     ctx = distributed_context("auto", 7, environ=environ)
     assert (ctx.device, ctx.seed, ctx.is_main) == ("cuda:1", 8, False)
     assert environ["NCCL_NVLS_ENABLE"] == "0"
+    assert environ["TORCH_SYMM_MEM_DISABLE_MULTICAST"] == "1" and environ["NVSHMEM_DISABLE_NVLS"] == "1"
     ctx0 = distributed_context("cuda", 7, environ={"WORLD_SIZE": "2", "RANK": "0", "LOCAL_RANK": "0"})
     assert (ctx0.device, ctx0.seed, ctx0.is_main) == ("cuda:0", 7, True)
 

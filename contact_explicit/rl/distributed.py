@@ -13,8 +13,10 @@ from dataclasses import dataclass
 from contact_explicit.sim.simulation import resolve_device
 from contact_explicit.utils.config import ConfigError
 
-#: NVLink multicast (NVLS) is off on the lent multi-GPU machines; set before NCCL initialises.
-NCCL_DEFAULTS = {"NCCL_NVLS_ENABLE": "0"}
+#: NVLink multicast stays off in NCCL, PyTorch's symmetric memory and NVSHMEM: on shared
+#: multi-GPU hosts a program using it can take the host's GPUs out of service. Set before NCCL
+#: initialises.
+NCCL_DEFAULTS = {"NCCL_NVLS_ENABLE": "0", "TORCH_SYMM_MEM_DISABLE_MULTICAST": "1", "NVSHMEM_DISABLE_NVLS": "1"}
 
 
 @dataclass
