@@ -40,6 +40,9 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     src.add_argument("--checkpoint", default=None,
                      help="checkpoint to play (default: the committed checkpoints/<task>.pt if it exists)")
     src.add_argument("--random", action="store_true", help="play the untrained (randomly initialised) policy")
+    p.add_argument("--from_task", default=None, metavar="TASK",
+                   help="the task the checkpoint was trained for, to play it on --task when both have the same "
+                        "observation and action sizes (e.g. a Humanoid-Bimanual policy on Humanoid-Bimanual-Reorient)")
     p.add_argument("--num_envs", type=int, default=16, help="parallel environments (default 16)")
     p.add_argument("--steps", type=int, default=1000, help="environment steps to evaluate (default 1000)")
     p.add_argument("--warmup_steps", type=int, default=50,
@@ -115,7 +118,8 @@ def play(task: Any, args: argparse.Namespace, checkpoint: Path | None) -> int:
     torch.manual_seed(task.seed)
     env = make_env(task, device=args.device, verbose=False)
     with contextlib.redirect_stdout(io.StringIO()):  # rsl-rl prints the model summaries
-        runner = Runner(env, task.agent, task.name, log_dir=None, device=env.device)
+        # The checkpoint is checked against the task it was trained for and this env's sizes.
+        runner = Runner(env, task.agent, args.from_task or task.name, log_dir=None, device=env.device)
     if checkpoint is not None:
         runner.load(str(checkpoint))  # checks task name and observation sizes (ConfigError)
     policy = runner.get_inference_policy(device=env.device)

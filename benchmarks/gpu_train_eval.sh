@@ -6,6 +6,7 @@
 #
 #   bash benchmarks/gpu_train_eval.sh TASK NUM_ENVS TRAIN_SECONDS [EVAL_STEPS] [key=value ...]
 #   RESUME=.resume/model_500.pt bash benchmarks/gpu_train_eval.sh Quadruped-MultiGait 8192 480
+# key=value overrides apply to training and evaluation; EVAL_OVERRIDES="k=v ..." to evaluation only.
 set -uo pipefail
 TASK=$1; NUM_ENVS=$2; SECONDS_BUDGET=$3; EVAL_STEPS=${4:-1000}; shift $(( $# < 4 ? $# : 4 ))
 OUT=${OUT:-out}; mkdir -p "$OUT"
@@ -21,4 +22,4 @@ rm -rf "$OUT/logs"
 echo "checkpoint: $LAST"
 python play.py --task "$TASK" --checkpoint "$OUT/$TASK.pt" --num_envs 1024 --steps "$EVAL_STEPS" \
   --json "$OUT/eval_$TASK.json" --save_slim "$OUT/$TASK.slim.pt" env.observations.policy.enable_corruption=false \
-  "$@" 2>&1 | tail -30
+  "$@" ${EVAL_OVERRIDES:-} 2>&1 | tail -60

@@ -45,6 +45,12 @@ def test_play_errors(checkpoint, capsys):
     assert play.main(["--task", "Quadruped-Velocity-Forward", "--checkpoint", str(checkpoint), "--num_envs", "2",
                       "--device", "cpu"]) == 2
     assert "trained for task 'Quadruped-Velocity'" in capsys.readouterr().err
+    # Named explicitly, a policy plays on another task with the same sizes; sizes are still checked.
+    assert play.main(["--task", "Quadruped-Velocity-Forward", "--from_task", "Quadruped-Velocity", "--checkpoint",
+                      str(checkpoint), "--num_envs", "2", "--steps", "3", "--device", "cpu"]) == 0
+    assert play.main(["--task", "Quadruped-Trot", "--from_task", "Quadruped-Velocity", "--checkpoint",
+                      str(checkpoint), "--num_envs", "2", "--steps", "3", "--device", "cpu"]) == 2
+    assert "has obs_dims=" in capsys.readouterr().err
 
 
 @pytest.mark.skipif(find_library("EGL") is None, reason="EGL libraries missing (apt-get install libegl1 libgl1-mesa-dri)")
