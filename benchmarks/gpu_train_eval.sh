@@ -22,4 +22,4 @@ rm -rf "$OUT/logs"
 echo "checkpoint: $LAST"
 python play.py --task "$TASK" --checkpoint "$OUT/$TASK.pt" --num_envs 1024 --steps "$EVAL_STEPS" \
   --json "$OUT/eval_$TASK.json" --save_slim "$OUT/$TASK.slim.pt" env.observations.policy.enable_corruption=false \
-  "$@" ${EVAL_OVERRIDES:-} 2>&1 | tail -60
+  "$@" ${EVAL_OVERRIDES:-} 2>&1 | tail -120
