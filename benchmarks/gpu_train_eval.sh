@@ -4,7 +4,7 @@
 # or ./out elsewhere. Made for the device tool's 10-minute calls: a second call continues with
 # RESUME=path/to/model_N.pt.
 #
-#   bash benchmarks/gpu_train_eval.sh TASK NUM_ENVS TRAIN_SECONDS [EVAL_STEPS] [key=value ...]
+#   bash benchmarks/gpu_train_eval.sh TASK NUM_ENVS TRAIN_SECONDS [EVAL_STEPS (0: none)] [key=value ...]
 #   RESUME=.resume/model_500.pt bash benchmarks/gpu_train_eval.sh Quadruped-MultiGait 8192 480
 # key=value overrides apply to training and evaluation; EVAL_OVERRIDES="k=v ..." to evaluation only.
 set -uo pipefail
@@ -20,6 +20,8 @@ LAST=$(ls "$RUN"model_*.pt | sed 's/.*model_\([0-9]*\)\.pt$/\1 &/' | sort -n | t
 cp "$LAST" "$OUT/$TASK.pt" && cp "$RUN"events.out.tfevents.* "$OUT/" 2>/dev/null
 rm -rf "$OUT/logs"
 echo "checkpoint: $LAST"
+# EVAL_STEPS=0: no evaluation here (evaluate the returned checkpoint elsewhere, e.g. on the CPU).
+[ "$EVAL_STEPS" -gt 0 ] || exit 0
 python play.py --task "$TASK" --checkpoint "$OUT/$TASK.pt" --num_envs 1024 --steps "$EVAL_STEPS" \
   --json "$OUT/eval_$TASK.json" --save_slim "$OUT/$TASK.slim.pt" env.observations.policy.enable_corruption=false \
   "$@" ${EVAL_OVERRIDES:-} 2>&1 | tail -120
