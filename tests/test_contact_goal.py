@@ -325,3 +325,28 @@ def test_evaluation_per_episode_mean_and_standard_error():
     gaits = g.gait_table.names
     assert sum(metrics[f"{n}/measured_episodes"] for n in gaits) == 8
     assert 0.0 <= metrics["goals_at_least_4_share"] <= 1.0
+
+
+def test_nominal_footholds_are_the_default_pose_feet(gait_env):
+    """foot_x: null takes the feet at the default pose (plain MuJoCo kinematics at build time),
+    which the batched backend reproduces once the default pose is written with a random yaw."""
+    from contact_explicit.utils.math import quat_apply_inverse
+
+    env, robot = gait_env, gait_env.robot
+    g = env.command_manager.get("contact_goal")
+    assert torch.equal(g._foot_x, robot.default_ee_pos_b[:, 0])
+    N = env.num_envs
+    mask = torch.ones(N, dtype=torch.bool)
+    yaw = torch.rand(N) * 6.0 - 3.0
+    quat = torch.stack([torch.cos(yaw / 2), torch.zeros(N), torch.zeros(N), torch.sin(yaw / 2)], dim=1)
+    zeros = torch.zeros(N, 3)
+    robot.write_root_state(mask, torch.tensor([[1.0, -2.0, 0.6]]).expand(N, 3), quat, zeros, zeros)
+    robot.write_joint_state(mask, robot.default_joint_pos.expand(N, -1), torch.zeros(N, robot.num_joints))
+    env.sim.forward()
+    q = robot.root_quat_w[:, None, :].expand(-1, robot.num_ee, -1)
+    feet_b = quat_apply_inverse(q, robot.ee_pos_w - robot.root_pos_w[:, None, :])
+    torch.testing.assert_close(feet_b, robot.default_ee_pos_b.expand(N, -1, -1), atol=1e-5, rtol=0)
+    # Go2 layout: front feet ahead of the base, rear feet behind, left positive y, all below.
+    x, y, z = robot.default_ee_pos_b.unbind(-1)
+    assert (x[:2] > 0.1).all() and (x[2:] < -0.1).all() and (y[[0, 2]] > 0).all() and (y[[1, 3]] < 0).all()
+    assert (z < -0.2).all()

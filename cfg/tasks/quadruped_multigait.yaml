@@ -31,7 +31,7 @@ env:
         delta: 0.1
         stride_length: [0.0, 0.3]
         stance_width: [0.1, 0.3]
-        foot_x: [0.1934, 0.1934, -0.1934, -0.1934]   # FL, FR, RL, RR (robot end-effector order)
+        foot_x: null                                 # nominal footholds: the feet at the default pose
         foot_side: [1, -1, 1, -1]
         foot_pair: [0, 0, 1, 1]
         foot_offset: [-0.15, 0.15]

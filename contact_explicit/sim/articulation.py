@@ -91,6 +91,19 @@ class Articulation:
         self._ee_found = _index(ee_sensor.found_adr, device)
         self._ee_force = torch.tensor(ee_sensor.force_adr, device=device)[:, None] + torch.arange(3, device=device)
         self.gravity_dir_w = torch.tensor([0.0, 0.0, -1.0], device=device).expand(sim.num_envs, 3)
+        self.default_ee_pos_b = self._default_ee_pos_b(mjm, [int(mjm.jnt_qposadr[j]) for j in joints])
+        """End-effector site positions in the base frame at the default joint pose, (num_ee, 3)."""
+
+    def _default_ee_pos_b(self, mjm: mujoco.MjModel, qpos_adr: list[int]) -> torch.Tensor:
+        # Plain MuJoCo forward kinematics once, at build time, on the CPU.
+        data = mujoco.MjData(mjm)
+        data.qpos[qpos_adr] = self.default_joint_pos.cpu().numpy()
+        mujoco.mj_kinematics(mjm, data)
+        base_pos = torch.tensor(data.xpos[self.base_body_id], dtype=torch.float32)
+        base_quat = torch.tensor(data.xquat[self.base_body_id], dtype=torch.float32)
+        sites = torch.tensor(data.site_xpos[self.ee_site_ids], dtype=torch.float32)
+        local = quat_apply_inverse(base_quat.expand(self.num_ee, 4), sites - base_pos)
+        return local.to(self.sim.device)
 
     def joint_index(self, pattern: str) -> slice | torch.Tensor:
         """Index (slice or device tensor, cached) of the joints matching ``pattern``, for the step path."""

@@ -186,8 +186,9 @@ class ContactGoalCommand(ContactGoalBase):
         """Distance each foot advances per gait cycle (m)."""
         stance_width: tuple[float, float] = (0.1, 0.3)
         """Distance between left and right footholds (m), drawn per front/hind pair."""
-        foot_x: list[float] = (0.1934, 0.1934, -0.1934, -0.1934)
-        """Nominal longitudinal foothold of each end-effector in the base frame (m)."""
+        foot_x: list[float] | None = None
+        """Nominal longitudinal foothold of each end-effector in the base frame (m); None takes the
+        end-effectors' positions at the robot's default joint pose."""
         foot_side: list[int] = (1, -1, 1, -1)
         """+1 for a left end-effector, -1 for a right one."""
         foot_pair: list[int] = (0, 0, 1, 1)
@@ -219,7 +220,7 @@ class ContactGoalCommand(ContactGoalBase):
         robot = env.robot
         E = robot.num_ee
         for field_name in ("foot_x", "foot_side", "foot_pair"):
-            if len(getattr(p, field_name)) != E:
+            if getattr(p, field_name) is not None and len(getattr(p, field_name)) != E:
                 raise ConfigError(f"{name}.params.{field_name} needs one value per end-effector "
                                   f"({E}: {', '.join(robot.ee_names)}), got {list(getattr(p, field_name))}")
         self.gait_table = GaitTable.build(list(p.gaits), E, self.device)
@@ -234,7 +235,10 @@ class ContactGoalCommand(ContactGoalBase):
             self.height = p.contact_height
         self.row_time = 0.5 * (p.command_duration[0] + p.command_duration[1])
         N, dev = self.num_envs, self.device
-        self._foot_x = torch.tensor(p.foot_x, dtype=torch.float32, device=dev)
+        if p.foot_x is None:
+            self._foot_x = robot.default_ee_pos_b[:, 0].clone()
+        else:
+            self._foot_x = torch.tensor(p.foot_x, dtype=torch.float32, device=dev)
         self._foot_side = torch.tensor(p.foot_side, dtype=torch.float32, device=dev)
         self._foot_pair = torch.tensor(p.foot_pair, dtype=torch.long, device=dev)
         num_pairs = int(self._foot_pair.max()) + 1
