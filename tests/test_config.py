@@ -52,6 +52,13 @@ def test_literal_choice():
         load_task("Quadruped-Velocity", ["env.events.push.mode=sometimes"])
 
 
+def test_optional_literal_choice():
+    assert load_task("Quadruped-Velocity", ["agent.torch_compile_mode=default"]).agent.torch_compile_mode == "default"
+    with pytest.raises(ConfigError, match=r"task.agent.torch_compile_mode: invalid value 'reduce-overhead'; "
+                                          r"valid: 'default', 'max-autotune-no-cudagraphs' \(or null\)"):
+        load_task("Quadruped-Velocity", ["agent.torch_compile_mode=reduce-overhead"])
+
+
 def test_overrides_parse_yaml_values():
     data = apply_overrides({"a": {"b": 1}}, ["a.b=[1, 2]", "a.c=0.5"])
     assert data == {"a": {"b": [1, 2], "c": 0.5}}

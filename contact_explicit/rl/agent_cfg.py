@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Literal
 
 
 @dataclass
@@ -30,3 +30,6 @@ class AgentCfg:
     """rsl-rl log writer: tensorboard, wandb or neptune."""
     init_at_random_ep_len: bool = True
     """Start training with random episode lengths to decorrelate resets."""
+    torch_compile_mode: Literal["default", "max-autotune-no-cudagraphs"] | None = None
+    """``torch.compile`` mode of actor and critic (rsl-rl's option; its CUDA-graph modes do not work
+    with PPO's several forward passes); None is off."""

@@ -30,6 +30,7 @@ def build_train_cfg(agent: AgentCfg) -> dict:
         # rsl-rl's check syncs with the device three times per step; the env flags NaN on the
         # device instead and the runner checks once per iteration.
         "check_for_nan": False,
+        "torch_compile_mode": agent.torch_compile_mode,
     }
     return cfg
 

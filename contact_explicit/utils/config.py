@@ -157,6 +157,8 @@ def _convert(value: Any, tp: Any, where: str) -> Any:
                 return _convert(value, arg, where)
             except ConfigError as err:
                 errors.append(str(err))
+        if len(errors) == 1:   # Optional[X]: X's own message (e.g. a Literal's valid values), plus None
+            raise ConfigError(f"{errors[0]} (or null)")
         raise ConfigError(f"{where}: expected {_type_name(tp)}, got {type(value).__name__} {value!r}")
     if origin is typing.Literal:
         if value not in get_args(tp):
