@@ -73,6 +73,15 @@ def test_committed_checkpoint_plays_out_of_the_box(tmp_path):
     assert metrics["velocity_error_xy"] < 0.3
 
 
+def test_committed_multigait_checkpoint_follows_contact_plans(tmp_path):
+    out = tmp_path / "m.json"
+    assert play.main(["--task", "Quadruped-MultiGait", "--num_envs", "6", "--steps", "90", "--warmup_steps", "26",
+                      "--device", "cpu", "--json", str(out), "env.observations.policy.enable_corruption=false"]) == 0
+    metrics = json.loads(out.read_text())["metrics"]
+    # the early checkpoint (docs/results.md: 0.22 over 1024 envs) against ~0.42 for an untrained policy
+    assert metrics["hamming_distance"] < 0.3
+
+
 def test_velocity_grid_on_the_committed_checkpoint(tmp_path):
     import importlib.util
 
