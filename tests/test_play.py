@@ -64,20 +64,23 @@ def test_play_records_video(checkpoint, tmp_path):
     assert video.is_file() and video.stat().st_size > 1000
 
 
-def test_committed_checkpoint_plays_out_of_the_box(tmp_path):
+def _play_committed(tmp_path, task: str, num_envs: int, steps: int, warmup_steps: int) -> dict:
+    """Metrics of play.py on the task's committed checkpoint, noise-free observations."""
     out = tmp_path / "m.json"
-    assert play.main(["--task", "Quadruped-Velocity", "--num_envs", "2", "--steps", "60", "--warmup_steps", "10",
-                      "--device", "cpu", "--json", str(out), "env.observations.policy.enable_corruption=false"]) == 0
-    metrics = json.loads(out.read_text())["metrics"]
+    assert play.main(["--task", task, "--num_envs", str(num_envs), "--steps", str(steps), "--warmup_steps",
+                      str(warmup_steps), "--device", "cpu", "--json", str(out),
+                      "env.observations.policy.enable_corruption=false"]) == 0
+    return json.loads(out.read_text())["metrics"]
+
+
+def test_committed_checkpoint_plays_out_of_the_box(tmp_path):
+    metrics = _play_committed(tmp_path, "Quadruped-Velocity", num_envs=2, steps=60, warmup_steps=10)
     # the trained policy tracks its commands; an untrained one is off by ~0.5 m/s
     assert metrics["velocity_error_xy"] < 0.3
 
 
 def test_committed_multigait_checkpoint_follows_contact_plans(tmp_path):
-    out = tmp_path / "m.json"
-    assert play.main(["--task", "Quadruped-MultiGait", "--num_envs", "6", "--steps", "90", "--warmup_steps", "26",
-                      "--device", "cpu", "--json", str(out), "env.observations.policy.enable_corruption=false"]) == 0
-    metrics = json.loads(out.read_text())["metrics"]
+    metrics = _play_committed(tmp_path, "Quadruped-MultiGait", num_envs=6, steps=90, warmup_steps=26)
     # the early checkpoint (docs/results.md: 0.22 over 1024 envs) against ~0.42 for an untrained policy
     assert metrics["hamming_distance"] < 0.3
 
