@@ -119,3 +119,17 @@ def test_slim_checkpoint_plays_and_resumes(trained_run, tmp_path, capsys):
                        "--checkpoint", str(slim), *SMALL]) == 0
     out = capsys.readouterr().out
     assert "slim checkpoint" in out and "resumed from" in out
+
+
+def test_runner_applies_the_agents_matmul_precision():
+    import contextlib
+    import io
+
+    task = small_task("Quadruped-Velocity", 2, ("agent.float32_matmul_precision=high",))
+    env = make_env(task, device="cpu", verbose=False)
+    try:
+        with contextlib.redirect_stdout(io.StringIO()):
+            Runner(env, task.agent, task.name, log_dir=None, device="cpu")
+        assert torch.get_float32_matmul_precision() == "high"
+    finally:
+        torch.set_float32_matmul_precision("highest")

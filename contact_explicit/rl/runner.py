@@ -52,6 +52,7 @@ class Runner(OnPolicyRunner):
         self.task_name = task_name
         self.task_dict = task_dict
         self.max_iterations_hint = agent.max_iterations
+        torch.set_float32_matmul_precision(agent.float32_matmul_precision)
         try:
             super().__init__(env, build_train_cfg(agent), log_dir=log_dir, device=device)
         except TypeError as err:
