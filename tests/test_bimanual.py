@@ -142,6 +142,24 @@ def test_object_drop_terminates(bimanual_env):
     assert mterms.object_dropped(env, minimum_height=0.58).tolist() == [False, True, False, False]
 
 
+def test_tipped_box_terminates_only_when_lying_on_the_table(bimanual_env):
+    env = bimanual_env
+    env.reset()
+    obj = env.objects["object"]
+    q, rest_z = obj._q, float(obj.default_pos[2])
+    side = [math.cos(math.pi / 4), math.sin(math.pi / 4), 0.0, 0.0]        # 90 degrees about x
+    tilted = [math.cos(0.6 / 2), 0.0, math.sin(0.6 / 2), 0.0]              # 0.6 rad about y
+    obj.sim.qpos[1, q + 3:q + 7] = torch.tensor(side)                        # on its side, on the table
+    obj.sim.qpos[1, q + 2] = rest_z - 0.015
+    obj.sim.qpos[2, q + 3:q + 7] = torch.tensor(side)                        # same tilt, lifted 0.2 m
+    obj.sim.qpos[2, q + 2] = rest_z + 0.2
+    obj.sim.qpos[3, q + 3:q + 7] = torch.tensor(tilted)                      # a repose tilt on the table
+    env.sim.forward()
+    assert torch.allclose(mterms.object_tilt(obj.quat_w), torch.tensor([0.0, math.pi / 2, math.pi / 2, 0.6]), atol=1e-4)
+    assert mterms.object_tipped(env, max_tilt=1.0, max_lift=0.03).tolist() == [False, True, False, False]
+    assert "object_tipped" in env.termination_manager.terms
+
+
 def test_one_hot_baseline_sees_task_and_size_not_contacts():
     env = make_env(small_task("Humanoid-Bimanual-OneHot", 2), device="cpu", verbose=False)
     terms = env.observation_manager.groups["policy"].cfgs

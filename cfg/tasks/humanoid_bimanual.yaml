@@ -93,6 +93,8 @@ env:
   terminations:
     time_out: {func: time_out, time_out: true}
     object_dropped: {func: object_dropped, params: {object_name: object, minimum_height: 0.58}}
+    # A box knocked onto its side on the table (remove for a sphere: `env.terminations.object_tipped=null`).
+    object_tipped: {func: object_tipped, params: {object_name: object, max_tilt: 1.0, max_lift: 0.03}}
     robot_fell: {func: root_height_below, params: {minimum_height: 0.5}}
 
   events:

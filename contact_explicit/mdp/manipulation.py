@@ -105,3 +105,19 @@ def ee_impact_force(env: "ManagerBasedRlEnv", threshold: float) -> torch.Tensor:
 def object_dropped(env: "ManagerBasedRlEnv", minimum_height: float, object_name: str = "object") -> torch.Tensor:
     """The object fell below ``minimum_height`` (m), e.g. off the table."""
     return _object(env, object_name).pos_w[:, 2] < minimum_height
+
+
+def object_tilt(quat_w: torch.Tensor) -> torch.Tensor:
+    """Angle between an object's z axis and the world's vertical (rad), (num_envs,) from (num_envs, 4) wxyz."""
+    up_z = 1.0 - 2.0 * (quat_w[:, 1] ** 2 + quat_w[:, 2] ** 2)   # z component of R e_z
+    return torch.acos(up_z.clamp(-1.0, 1.0))
+
+
+def object_tipped(env: "ManagerBasedRlEnv", max_tilt: float, max_lift: float = 0.03,
+                  object_name: str = "object") -> torch.Tensor:
+    """The object lies tipped over near its rest height: its z axis tilted more than ``max_tilt``
+    (rad) from the vertical while its centre is less than ``max_lift`` (m) above its rest height. A box knocked onto its side cannot be lifted or turned as planned; held in the air at
+    the same tilt it is not tipped. Not for spheres (they roll)."""
+    obj = _object(env, object_name)
+    low = obj.pos_w[:, 2] < obj.default_pos[2] + max_lift
+    return low & (object_tilt(obj.quat_w) > max_tilt)
