@@ -15,8 +15,6 @@ error (unknown task, missing or mismatched checkpoint, bad override).
 from __future__ import annotations
 
 import argparse
-import contextlib
-import io
 import json
 import math
 import os
@@ -113,16 +111,12 @@ def play(task: Any, args: argparse.Namespace, checkpoint: Path | None) -> int:
     import torch
 
     from contact_explicit.rl.evaluate import Evaluator, evaluate
-    from contact_explicit.rl.runner import Runner, make_env
+    from contact_explicit.rl.runner import load_policy, make_env
 
     torch.manual_seed(task.seed)
     env = make_env(task, device=args.device, verbose=False)
-    with contextlib.redirect_stdout(io.StringIO()):  # rsl-rl prints the model summaries
-        # The checkpoint is checked against the task it was trained for and this env's sizes.
-        runner = Runner(env, task.agent, args.from_task or task.name, log_dir=None, device=env.device)
-    if checkpoint is not None:
-        runner.load(str(checkpoint))  # checks task name and observation sizes (ConfigError)
-    policy = runner.get_inference_policy(device=env.device)
+    # Checks the checkpoint against the task it was trained for and this env's sizes (ConfigError).
+    runner, policy = load_policy(env, task, checkpoint, trained_for=args.from_task)
     source = checkpoint if checkpoint is not None else "untrained policy (--random)"
     print(f"[{task.name}] {env.num_envs} envs on {env.device}, policy: {source}")
 

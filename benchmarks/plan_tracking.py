@@ -9,8 +9,6 @@ plan row reached.
 from __future__ import annotations
 
 import argparse
-import contextlib
-import io
 import sys
 from pathlib import Path
 
@@ -31,21 +29,23 @@ def main(argv=None) -> int:
     args = p.parse_args(argv)
 
     from contact_explicit.mdp.commands import ContactGoalCommand
-    from contact_explicit.rl.runner import Runner, make_env
+    from contact_explicit.rl.runner import load_policy, make_env
     from contact_explicit.tasks import load_task
+    from contact_explicit.utils.config import ConfigError
     from contact_explicit.utils.math import yaw_from_quat
 
-    task = load_task(args.task, [*args.overrides, f"env.num_envs={args.num_envs}",
-                                 "env.observations.policy.enable_corruption=false"])
-    env = make_env(task, device=args.device, verbose=False)
+    try:
+        task = load_task(args.task, [*args.overrides, f"env.num_envs={args.num_envs}",
+                                     "env.observations.policy.enable_corruption=false"])
+        env = make_env(task, device=args.device, verbose=False)
+        _, policy = load_policy(env, task, args.checkpoint)
+    except ConfigError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
     goals = [t for t in env.command_manager.terms.values() if isinstance(t, ContactGoalCommand)]
     if not goals:
         p.error(f"task '{task.name}' has no ContactGoalCommand")
     g, robot = goals[0], env.robot
-    with contextlib.redirect_stdout(io.StringIO()):  # rsl-rl prints the model summaries
-        runner = Runner(env, task.agent, task.name, log_dir=None, device=env.device)
-    runner.load(args.checkpoint)
-    policy = runner.get_inference_policy(device=env.device)
     obs = env.reset()
     policy.reset()
     err_sum = err_n = centre_sum = yaw_sum = 0.0

@@ -37,7 +37,7 @@ def main(argv=None) -> int:
     args = p.parse_args(argv)
 
     from contact_explicit.mdp.commands import ContactGoalCommand, UniformVelocityCommand
-    from contact_explicit.rl.runner import Runner, make_env
+    from contact_explicit.rl.runner import load_policy, make_env
     from contact_explicit.tasks import load_task
     from contact_explicit.utils.config import ConfigError
     from contact_explicit.utils.math import quat_apply_inverse, yaw_quat
@@ -49,12 +49,10 @@ def main(argv=None) -> int:
         task = load_task(args.task, [f"env.num_envs={n}", f"env.episode_length_s={(args.steps + 10) * 0.02 * 2}",
                                      "env.events.push=null", "env.observations.policy.enable_corruption=false"])
         env = make_env(task, device=args.device, verbose=False)
-        runner = Runner(env, task.agent, task.name, log_dir=None, device=env.device)
-        runner.load(args.checkpoint)
+        _, policy = load_policy(env, task, args.checkpoint)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
-    policy = runner.get_inference_policy(device=env.device)
     target = torch.tensor(cells, dtype=torch.float32, device=env.device).repeat_interleave(args.envs_per_cell, 0)
 
     commands = list(env.command_manager.terms.values())

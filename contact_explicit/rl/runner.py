@@ -185,6 +185,20 @@ def check_checkpoint(path: str | os.PathLike, task_name: str, env, map_location:
     return infos
 
 
+def load_policy(env, task, checkpoint: str | os.PathLike | None, trained_for: str | None = None):
+    """A runner for ``task`` on ``env`` with ``checkpoint`` loaded (None keeps the untrained
+    networks), and its deterministic inference policy, as ``(runner, policy)``.
+
+    The checkpoint is checked against ``trained_for`` (default: the task's own name) and the env's
+    observation and action sizes; a mismatch raises :class:`ConfigError`.
+    """
+    with contextlib.redirect_stdout(io.StringIO()):  # rsl-rl prints the model summaries
+        runner = Runner(env, task.agent, trained_for or task.name, log_dir=None, device=env.device)
+    if checkpoint is not None:
+        runner.load(str(checkpoint))
+    return runner, runner.get_inference_policy(device=env.device)
+
+
 def make_env(task, device: str = "auto", verbose: bool = True):
     """Build the task's environment class from its config."""
     env_cls = resolve_callable(task.env_class, "task.env_class")
