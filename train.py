@@ -108,8 +108,19 @@ def train(task, args) -> int:
         (log_dir / "task.yaml").write_text(yaml.safe_dump(task_dict, sort_keys=False))
         print(f"logging to {log_dir}")
     remaining = task.agent.max_iterations - (runner.current_learning_iteration if resume_from else 0)
-    runner.learn(num_learning_iterations=max(remaining, 0) if resume_from else task.agent.max_iterations,
-                 init_at_random_ep_len=task.agent.init_at_random_ep_len and resume_from is None)
+    try:
+        runner.learn(num_learning_iterations=max(remaining, 0) if resume_from else task.agent.max_iterations,
+                     init_at_random_ep_len=task.agent.init_at_random_ep_len and resume_from is None)
+    except KeyboardInterrupt:
+        # Ctrl-C (or `timeout -s INT`) keeps the work since the last periodic checkpoint.
+        if log_dir is None:
+            return 130
+        path = log_dir / f"model_{runner.current_learning_iteration}.pt"
+        if not path.exists():
+            runner.save(str(path))
+        runner.logger.stop_logging_writer()
+        print(f"interrupted: saved {path}")
+        return 130
     overflow = env.sim.overflow_report()
     if overflow:
         print(f"warning: {overflow}", file=sys.stderr)

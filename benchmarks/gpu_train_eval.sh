@@ -13,7 +13,7 @@ OUT=${OUT:-out}; mkdir -p "$OUT"
 RESUME_ARGS=(); [ -n "${RESUME:-}" ] && RESUME_ARGS=(--checkpoint "$RESUME")
 # SIGINT lets the run end between iterations; checkpoints are written atomically every save_interval.
 timeout -s INT "$SECONDS_BUDGET" python train.py --task "$TASK" --num_envs "$NUM_ENVS" --log_root "$OUT/logs" \
-  "${RESUME_ARGS[@]}" agent.save_interval=50 "$@" 2>&1 | grep --line-buffered "^\[$TASK\]\|rror\|resumed" \
+  "${RESUME_ARGS[@]}" agent.save_interval=50 "$@" 2>&1 | grep --line-buffered "^\[$TASK\]\|rror\|resumed\|interrupted" \
   | tee "$OUT/train_$TASK.log" | awk 'NR % 25 == 1'
 RUN=$(ls -d "$OUT/logs/$TASK"/*/ | sort | tail -1)
 LAST=$(ls "$RUN"model_*.pt | sed 's/.*model_\([0-9]*\)\.pt$/\1 &/' | sort -n | tail -1 | cut -d' ' -f2)

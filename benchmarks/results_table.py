@@ -14,6 +14,10 @@ import sys
 from pathlib import Path
 
 DEFAULT_METRICS = ("hamming_distance", "contact_location_error", "fall_rate", "episodes")
+#: The default for an evaluation with an object-pose command (it has ``object_pos_error``).
+OBJECT_METRICS = ("object_pos_error_episode_mean", "object_pos_error_episode_se", "object_rot_error_episode_mean",
+                  "object_rot_error_episode_se", "hamming_distance", "contact_location_error",
+                  "goals_reached_episode_mean", "goals_at_least_4_share", "fall_rate", "measured_episodes")
 
 
 def rows_of(metrics: dict[str, float | None], names: list[str]) -> list[tuple[str, list[float | None]]]:
@@ -38,7 +42,9 @@ def fmt(value: float | None) -> str:
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("json", type=Path)
-    p.add_argument("--metrics", default=",".join(DEFAULT_METRICS), help="comma-separated metric names")
+    p.add_argument("--metrics", default=None,
+                   help="comma-separated metric names (default: contact-goal metrics, and object-pose errors "
+                        "when the evaluation has them)")
     args = p.parse_args(argv)
     if not args.json.is_file():
         p.error(f"no such file: '{args.json}'")
@@ -46,7 +52,8 @@ def main(argv=None) -> int:
     metrics = data.get("metrics")
     if not isinstance(metrics, dict):
         p.error(f"'{args.json}' has no 'metrics' mapping: is it a play.py --json file?")
-    names = [m for m in args.metrics.split(",") if m]
+    default = OBJECT_METRICS if "object_pos_error" in metrics else DEFAULT_METRICS
+    names = [m for m in args.metrics.split(",") if m] if args.metrics else list(default)
     missing = [m for m in names if m not in metrics]
     if missing:
         valid = sorted(k for k in metrics if "/" not in k)

@@ -25,3 +25,13 @@ def test_rows_per_group_then_all(tmp_path, capsys):
     with pytest.raises(SystemExit):
         results_table.main([str(path), "--metrics", "no_such_metric"])
     assert "metric(s) ['no_such_metric'] not in" in capsys.readouterr().err
+
+
+def test_default_columns_follow_the_command(tmp_path, capsys):
+    quad = {m: 0.1 for m in results_table.DEFAULT_METRICS}
+    both = {**quad, **{m: 0.2 for m in results_table.OBJECT_METRICS}, "object_pos_error": 0.2}
+    for metrics, expected in ((quad, results_table.DEFAULT_METRICS), (both, results_table.OBJECT_METRICS)):
+        path = tmp_path / "eval.json"
+        path.write_text(json.dumps({"metrics": metrics}))
+        assert results_table.main([str(path)]) == 0
+        assert capsys.readouterr().out.splitlines()[0] == f"| group | {' | '.join(expected)} |"

@@ -133,3 +133,27 @@ def test_runner_applies_the_agents_matmul_precision():
         assert torch.get_float32_matmul_precision() == "high"
     finally:
         torch.set_float32_matmul_precision("highest")
+
+
+_reward_calls = [0]
+
+
+def interrupt_on_call(env, n: int = 10):
+    """A reward term that raises KeyboardInterrupt (Ctrl-C) on its n-th call."""
+    _reward_calls[0] += 1
+    if _reward_calls[0] == n:
+        raise KeyboardInterrupt
+    return torch.zeros(env.num_envs)
+
+
+def test_interrupt_saves_the_last_finished_iteration(tmp_path, capsys):
+    # 4 steps per iteration: the 10th step is inside iteration 2, after iterations 0 and 1 finished.
+    _reward_calls[0] = 0
+    rc = train.main(["--task", "Quadruped-Velocity", "--max_iterations", "50", "--log_root", str(tmp_path), *SMALL,
+                     "agent.save_interval=100",
+                     "env.rewards.ctrl_c={func: 'tests.test_train:interrupt_on_call', weight: 1.0}"])
+    assert rc == 130
+    (run,) = (tmp_path / "Quadruped-Velocity").iterdir()
+    assert sorted(p.name for p in run.glob("model_*.pt")) == ["model_0.pt", "model_1.pt"]
+    assert torch.load(run / "model_1.pt", weights_only=False)["iter"] == 1
+    assert "interrupted: saved" in capsys.readouterr().out

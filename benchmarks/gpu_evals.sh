@@ -1,0 +1,29 @@
+#!/bin/bash
+# Run several play.py evaluations at once on one GPU and pack their JSON metrics into one file
+# ($OUT/evals.tar.gz: the device tool's return folder takes at most 8 files).
+#
+#   bash benchmarks/gpu_evals.sh STEPS "NAME TASK CHECKPOINT [key=value ...]" ["NAME ..." ...]
+#
+# NAME names the result (eval_NAME.json, eval_NAME.txt); at most $PARALLEL (default 6) run at
+# once. Observation noise is off (env.observations.policy.enable_corruption=false); NUM_ENVS
+# (default 1024) envs each.
+set -uo pipefail
+STEPS=$1; shift
+OUT=${OUT:-out}; PARALLEL=${PARALLEL:-6}; DIR=${EVAL_DIR:-/tmp/ce_evals}
+mkdir -p "$OUT" "$DIR"
+for SPEC in "$@"; do
+  read -r -a ARGS <<< "$SPEC"
+  NAME=${ARGS[0]}
+  while [ "$(jobs -rp | wc -l)" -ge "$PARALLEL" ]; do wait -n; done
+  echo "eval $NAME: ${ARGS[*]:1}"
+  python play.py --task "${ARGS[1]}" --checkpoint "${ARGS[2]}" --num_envs "${NUM_ENVS:-1024}" --steps "$STEPS" \
+    --json "$DIR/eval_$NAME.json" env.observations.policy.enable_corruption=false "${ARGS[@]:3}" \
+    > "$DIR/eval_$NAME.txt" 2>&1 &
+done
+wait
+for SPEC in "$@"; do
+  read -r -a ARGS <<< "$SPEC"
+  echo "== ${ARGS[0]}: ${ARGS[*]:1}"
+  python benchmarks/results_table.py "$DIR/eval_${ARGS[0]}.json" 2>&1 || tail -5 "$DIR/eval_${ARGS[0]}.txt"
+done
+tar -czf "$OUT/evals.tar.gz" -C "$DIR" $(cd "$DIR" && ls eval_*)

@@ -1,0 +1,40 @@
+#!/bin/bash
+# Train several tasks at once on one GPU (the processes share it by time slicing, which fills the
+# gaps each leaves) for a wall-clock budget, and pack the results for the device tool's return
+# folder, which takes at most 8 files: one full checkpoint per task plus one logs.tar.gz.
+#
+#   bash benchmarks/gpu_jobs.sh SECONDS "TASK NUM_ENVS [key=value ...]" ["TASK NUM_ENVS ..." ...]
+#
+# Each job resumes from $STATE/TASK.pt when an earlier call on the same (warm) machine left one
+# there, else from $INIT/TASK.pt when INIT names a folder that has one (e.g. INIT=checkpoints for
+# the committed checkpoints), else starts fresh; it leaves its newest checkpoint in $STATE/TASK.pt
+# for the next call. STATE defaults to /tmp/ce_state (/tmp survives between calls while warm).
+set -uo pipefail
+SECONDS_BUDGET=$1; shift
+OUT=${OUT:-out}; STATE=${STATE:-/tmp/ce_state}; INIT=${INIT:-}
+mkdir -p "$OUT" "$STATE"
+HERE=$(cd "$(dirname "$0")" && pwd)
+PIDS=(); TASKS=()
+for JOB in "$@"; do
+  read -r -a ARGS <<< "$JOB"
+  TASK=${ARGS[0]}; TASKS+=("$TASK")
+  RESUME=""
+  if [ -f "$STATE/$TASK.pt" ]; then RESUME="$STATE/$TASK.pt"
+  elif [ -n "$INIT" ] && [ -f "$INIT/$TASK.pt" ]; then RESUME="$INIT/$TASK.pt"; fi
+  echo "job $TASK: ${ARGS[*]:1} resume=${RESUME:-none}"
+  rm -rf "$STATE/run_$TASK"
+  # Jobs resuming from $STATE read the checkpoint before writing a new one under their own folder.
+  OUT="$STATE/run_$TASK" RESUME="$RESUME" bash "$HERE/gpu_train_eval.sh" "$TASK" "${ARGS[1]}" \
+    "$SECONDS_BUDGET" 0 "${ARGS[@]:2}" > "$STATE/job_$TASK.txt" 2>&1 &
+  PIDS+=($!)
+done
+for PID in "${PIDS[@]}"; do wait "$PID"; done
+for TASK in "${TASKS[@]}"; do
+  RUN="$STATE/run_$TASK"
+  echo "== $TASK"; tail -8 "$STATE/job_$TASK.txt"
+  if [ -f "$RUN/$TASK.pt" ]; then
+    mv "$RUN/$TASK.pt" "$STATE/$TASK.pt" && cp "$STATE/$TASK.pt" "$OUT/$TASK.pt"
+  fi
+done
+# Logs of every job (progress lines, tensorboard events) in one file.
+tar -czf "$OUT/logs.tar.gz" -C "$STATE" $(cd "$STATE" && ls -d run_* job_*.txt 2>/dev/null)
