@@ -1,0 +1,24 @@
+#!/bin/bash
+# The paper's bimanual evaluation for one or more policies: in-distribution (training ranges),
+# out-of-distribution poses (the paper's evaluation ranges), reorientation with a 0.15 rad goal
+# threshold, and unseen cylinder and sphere objects on the evaluation ranges; all at once through
+# gpu_evals.sh (1024 envs x 1050 steps: one 20 s episode per env, over 1000 episodes each).
+#
+#   bash benchmarks/bimanual_evals.sh TASK=CHECKPOINT [TASK=CHECKPOINT ...]
+#   bash benchmarks/bimanual_evals.sh Humanoid-Bimanual=checkpoints/Humanoid-Bimanual.pt \
+#        Humanoid-Bimanual-OneHot=checkpoints/Humanoid-Bimanual-OneHot.pt
+set -uo pipefail
+P=env.commands.object_pose.params
+OOD="$P.pos_range.x=[0.0,0.2] $P.pos_range.y=[-0.3,0.3] $P.pos_range.z=[0.05,0.4]"
+OOD="$OOD $P.rot_range.roll=[-1.2,1.2] $P.rot_range.pitch=[-1.2,1.2] $P.rot_range.yaw=[-1.2,1.2]"
+O=env.scene.objects.object
+SPECS=()
+for PAIR in "$@"; do
+  TASK=${PAIR%%=*}; CKPT=${PAIR#*=}
+  SPECS+=("${TASK}_train $TASK $CKPT"
+          "${TASK}_ood $TASK $CKPT $OOD"
+          "${TASK}_reorient015 $TASK $CKPT $P.tasks=[reorient] $P.rot_threshold=0.15"
+          "${TASK}_cylinder_ood $TASK $CKPT $OOD $O.shape=cylinder $O.size=[0.1,0.23] $O.pos=[0.4,0.0,0.795]"
+          "${TASK}_sphere_ood $TASK $CKPT $OOD $O.shape=sphere $O.size=[0.1] $O.pos=[0.4,0.0,0.78] env.terminations.object_tipped=null")
+done
+PARALLEL=${PARALLEL:-${#SPECS[@]}} bash "$(dirname "$0")/gpu_evals.sh" "${STEPS:-1050}" "${SPECS[@]}"
