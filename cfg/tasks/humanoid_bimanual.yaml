@@ -15,7 +15,10 @@ env:
     objects:
       # Rest pose: the box stands on the table top (0.68 m), centre 0.115 m above it.
       object: {shape: cuboid, size: [0.2, 0.2, 0.23], mass: 0.6, friction: [2.0, 0.005, 0.0001], pos: [0.4, 0.0, 0.795]}
-  sim: {dt: 0.005, decimation: 4, iterations: 10, ls_iterations: 20}
+  # Elliptic cones with impratio 10: under the default soft pyramidal cone a squeezed box creeps
+  # down between the hands at ~3.7 cm/s whatever the squeeze force (tests/test_sim.py measures it);
+  # here ~0.1 cm/s, for about 25% more physics time.
+  sim: {dt: 0.005, decimation: 4, iterations: 10, ls_iterations: 20, cone: elliptic, impratio: 10.0}
 
   actions:
     arms:

@@ -35,6 +35,8 @@ class SimCfg:
     """Solver line-search iterations."""
     cone: str = "pyramidal"
     """Friction cone: pyramidal or elliptic."""
+    impratio: float = 1.0
+    """Frictional-to-normal constraint impedance ratio; above 1 friction slips less (grasps, elliptic cones)."""
     nconmax: int | None = None
     """Contacts per world (all worlds share one pool of nconmax * num_envs); None sizes it from the scene."""
     njmax: int | None = None
@@ -92,6 +94,9 @@ class Simulation:
         mjm.opt.timestep = cfg.dt
         mjm.opt.iterations = cfg.iterations
         mjm.opt.ls_iterations = cfg.ls_iterations
+        if cfg.impratio <= 0:
+            raise ConfigError(f"sim.impratio must be > 0, got {cfg.impratio}")
+        mjm.opt.impratio = cfg.impratio
         mjm.opt.cone = mujoco.mjtCone.mjCONE_PYRAMIDAL if cfg.cone == "pyramidal" else mujoco.mjtCone.mjCONE_ELLIPTIC
         auto_ncon, auto_njmax = _default_sizes(mjm)
         self.nconmax = cfg.nconmax or auto_ncon
