@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import sys
+from pathlib import Path
+
 import mujoco
 import numpy as np
 import pytest
@@ -10,6 +13,9 @@ import torch
 from contact_explicit.sim import SceneCfg, SimCfg, Simulation, build_scene
 from contact_explicit.sim.scene import ContactSensorCfg
 from contact_explicit.utils.config import ConfigError
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+import grasp_slip  # noqa: E402  (the grasp scene of benchmarks/grasp_slip.py)
 
 
 @pytest.fixture(scope="module")
@@ -98,25 +104,10 @@ def test_mjcf_that_fails_to_compile_is_reported(tmp_path):
         build_scene(SceneCfg(robot=str(cfg)))
 
 
-# Two sphere "hands" squeeze a 0.6 kg box (the bimanual object) from the sides with a constant
-# force; gravity pulls the box down between them.
-GRASP_XML = """
-<mujoco>
-  <worldbody>
-    <body name="box" pos="0 0 1"><freejoint/>
-      <geom type="box" size="0.1 0.1 0.115" mass="0.6" friction="2 0.005 0.0001" condim="4"/></body>
-    <body pos="0 0.14 1"><joint name="left" type="slide" axis="0 1 0"/>
-      <geom type="sphere" size="0.035" mass="0.3" friction="1 0.005 0.0001"/></body>
-    <body pos="0 -0.14 1"><joint name="right" type="slide" axis="0 1 0"/>
-      <geom type="sphere" size="0.035" mass="0.3" friction="1 0.005 0.0001"/></body>
-  </worldbody>
-  <actuator><motor joint="left" gear="-1"/><motor joint="right" gear="1"/></actuator>
-</mujoco>"""
-
-
 @pytest.mark.parametrize("cone, impratio", [("pyramidal", 1.0), ("elliptic", 10.0)])
 def test_squeezed_box_slip_matches_mujoco(cone, impratio):
-    mjm = mujoco.MjModel.from_xml_string(GRASP_XML)
+    # Two sphere hands squeeze the 0.6 kg bimanual box from the sides; gravity pulls it down.
+    mjm = grasp_slip.grasp_model()
     sim = Simulation(mjm, SimCfg(decimation=5, cone=cone, impratio=impratio), num_envs=2, device="cpu")
     assert mjm.opt.impratio == impratio  # the options reach the model both simulators run
     sim.ctrl_target[:] = 5.0  # N, 2.5x what friction 2 needs to carry the box without slip
@@ -124,11 +115,8 @@ def test_squeezed_box_slip_matches_mujoco(cone, impratio):
     for _ in range(80):  # 2 s
         sim.step()
         z.append(sim.qpos[0, 2].item())
-    d = mujoco.MjData(mjm)
-    d.ctrl[:] = 5.0
-    for _ in range(400):
-        mujoco.mj_step(mjm, d)
-    assert abs(z[-1] - d.qpos[2]) < 2e-3, f"box height {z[-1]:.4f} differs from MuJoCo's {d.qpos[2]:.4f}"
+    _, plain_drop = grasp_slip.box_slip(mjm, 5.0, seconds=2.0)
+    assert abs(z[-1] - (1.0 - plain_drop)) < 2e-3, f"box height {z[-1]:.4f} differs from MuJoCo's {1.0 - plain_drop:.4f}"
     slip = z[39] - z[79]  # drop over the second second, once the contacts have settled
     if cone == "pyramidal":
         # MuJoCo's soft pyramidal cone lets a squeezed box creep (~3.7 cm/s here): the reason
