@@ -18,7 +18,7 @@ for PAIR in "$@"; do
   SPECS+=("${TASK}_train $TASK $CKPT"
           "${TASK}_ood $TASK $CKPT $OOD"
           "${TASK}_reorient015 $TASK $CKPT $P.tasks=[reorient] $P.rot_threshold=0.15"
-          "${TASK}_cylinder_ood $TASK $CKPT $OOD $O.shape=cylinder $O.size=[0.1,0.23] $O.pos=[0.4,0.0,0.795]"
-          "${TASK}_sphere_ood $TASK $CKPT $OOD $O.shape=sphere $O.size=[0.1] $O.pos=[0.4,0.0,0.78] env.terminations.object_tipped=null")
+          "${TASK}_cylinder_ood $TASK $CKPT $OOD $O.shape=cylinder $O.size=[0.1,0.23]"
+          "${TASK}_sphere_ood $TASK $CKPT $OOD $O.shape=sphere $O.size=[0.1] env.terminations.object_tipped=null")
 done
 PARALLEL=${PARALLEL:-${#SPECS[@]}} bash "$(dirname "$0")/gpu_evals.sh" "${STEPS:-1050}" "${SPECS[@]}"

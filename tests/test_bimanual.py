@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import math
+import re
 
+import mujoco
 import numpy as np
 import pytest
 import torch
@@ -13,7 +15,7 @@ from contact_explicit.rl.runner import make_env
 from contact_explicit.sim import SceneCfg, build_scene
 from contact_explicit.sim.objects import ObjectCfg, TableCfg, contact_locations
 from contact_explicit.utils.config import ConfigError
-from contact_explicit.utils.math import quat_from_euler_xyz, quat_mul
+from contact_explicit.utils.math import quat_apply, quat_from_euler_xyz, quat_mul
 from tests.conftest import small_task, train_and_play
 
 SHAPES = [("cuboid", [0.2, 0.2, 0.23]), ("cylinder", [0.06, 0.2]), ("sphere", [0.07])]
@@ -62,12 +64,20 @@ def test_bad_objects_are_rejected():
 
 @pytest.mark.parametrize("shape,size", SHAPES)
 def test_scene_builds_for_each_shape(shape, size):
-    obj = ObjectCfg(shape=shape, size=size, pos=[0.4, 0.0, 0.68 + ObjectCfg(shape=shape, size=size).half_height])
-    scene = build_scene(SceneCfg(robot="g1_arms", table=TableCfg(), objects={"object": obj}))
+    obj = ObjectCfg(shape=shape, size=size, pos=[0.3, 0.0, 2.0], on_table=True)
+    table = TableCfg()
+    scene = build_scene(SceneCfg(robot="g1_arms", table=table, objects={"object": obj}))
     m = scene.model
     gid = m.geom("object").id
     assert m.body_mass[m.geom_bodyid[gid]] == pytest.approx(0.6)
     assert m.geom("table").id >= 0 and m.joint("object").id >= 0
+    # on_table: the object rests upright on the top whatever its shape (pos z is replaced)
+    assert m.body("object").pos == pytest.approx([0.3, 0.0, table.top + obj.half_height])
+
+
+def test_object_on_table_needs_a_table():
+    with pytest.raises(ConfigError, match="scene.objects.box.on_table is true but the scene has no table"):
+        SceneCfg(robot="g1_arms", objects={"box": ObjectCfg(on_table=True)})
 
 
 @pytest.fixture(scope="module")
@@ -139,7 +149,7 @@ def test_object_drop_terminates(bimanual_env):
     env.reset()
     obj = env.objects["object"]
     obj.sim.qpos[1, obj._q + 2] = 0.3                  # env 1's box on the floor
-    assert mterms.object_dropped(env, minimum_height=0.58).tolist() == [False, True, False, False]
+    assert mterms.object_dropped(env, minimum_height=0.68).tolist() == [False, True, False, False]
 
 
 def test_tipped_box_terminates_only_when_lying_on_the_table(bimanual_env):
@@ -186,3 +196,41 @@ def test_repose_targets_lie_in_the_configured_ranges(bimanual_env):
     assert angle.max() <= 1.8 + 1e-5 and angle.mean() > 0.3
     pos, quat = cmd._repose_target()
     assert pos.shape == (4, 3) and torch.allclose(quat.norm(dim=1), torch.ones(4), atol=1e-5)
+
+
+def _arm_ik_error(mjm, data, site: int, joints: list[int], target: np.ndarray, iters: int = 300) -> float:
+    """Distance (m) left between ``site`` and ``target`` after damped least squares over ``joints``
+    (within their limits), starting from ``data``'s pose; plain MuJoCo kinematics."""
+    qadr, dadr = mjm.jnt_qposadr[joints], mjm.jnt_dofadr[joints]
+    lo, hi = mjm.jnt_range[joints].T
+    jac = np.zeros((3, mjm.nv))
+    for _ in range(iters):
+        mujoco.mj_kinematics(mjm, data)
+        mujoco.mj_comPos(mjm, data)
+        mujoco.mj_jacSite(mjm, data, jac, None, site)
+        err = target - data.site_xpos[site]
+        j = jac[:, dadr]
+        data.qpos[qadr] = np.clip(data.qpos[qadr] + 0.5 * j.T @ np.linalg.solve(j @ j.T + 1e-4 * np.eye(3), err), lo, hi)
+    mujoco.mj_kinematics(mjm, data)
+    return float(np.linalg.norm(target - data.site_xpos[site]))
+
+
+def test_hands_reach_the_repose_contacts_and_the_robot_clears_the_table(bimanual_env):
+    # The task is only learnable if each arm can put its hand on its contact point of the box at
+    # rest (the first scene had the box 9 cm out of reach); checked by IK on the task's model.
+    env = bimanual_env
+    env.reset()
+    mjm, cmd, obj = env.sim.mj_model, env.command_manager.terms["object_pose"], env.objects["object"]
+    data = mujoco.MjData(mjm)
+    data.qpos[:] = env.sim.qpos[0].numpy()
+    mujoco.mj_forward(mjm, data)
+    table, robot_bodies = mjm.geom("table").id, set(range(1, mjm.nbody)) - {mjm.body("object").id}
+    touching = {mjm.geom(g).name for c in data.contact[:data.ncon] for g in (c.geom1, c.geom2)
+                if {c.geom1, c.geom2} & {table} and mjm.geom_bodyid[g] in robot_bodies}
+    assert not touching, f"robot geoms touch the table at the default pose: {touching}"
+    contacts = obj.default_pos + quat_apply(obj.default_quat.expand(2, 4), cmd.local_contacts[0])  # repose, (2, 3)
+    for e, side in enumerate(("left", "right")):
+        joints = [mjm.joint(n).id for n in env.robot.joint_names
+                  if n.startswith(side) and re.search("shoulder|elbow|wrist", n)]
+        err = _arm_ik_error(mjm, data, env.robot.ee_site_ids[e], joints, contacts[e].numpy().astype(np.float64))
+        assert err < 0.01, f"{side} hand stays {err:.3f} m from its contact point {contacts[e].tolist()}"

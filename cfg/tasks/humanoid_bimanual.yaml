@@ -11,10 +11,13 @@ env:
   scene:
     robot: g1_arms
     terrain: {type: plane, friction: [1.0, 0.005, 0.0001]}
-    table: {pos: [0.5, 0.0, 0.34], size: [0.2, 0.35, 0.34], friction: [0.8, 0.005, 0.0001]}
+    # Table top at 0.78 m, front edge 0.2 m ahead of the pelvis (the thighs reach x = 0.18): the
+    # box's side faces are then within the arms' reach (tests/test_bimanual.py checks it by IK).
+    table: {pos: [0.45, 0.0, 0.39], size: [0.25, 0.35, 0.39], friction: [0.8, 0.005, 0.0001]}
     objects:
-      # Rest pose: the box stands on the table top (0.68 m), centre 0.115 m above it.
-      object: {shape: cuboid, size: [0.2, 0.2, 0.23], mass: 0.6, friction: [2.0, 0.005, 0.0001], pos: [0.4, 0.0, 0.795]}
+      # Rest pose: upright on the table top, centre 0.3 m ahead of the pelvis (height from the table).
+      object: {shape: cuboid, size: [0.2, 0.2, 0.23], mass: 0.6, friction: [2.0, 0.005, 0.0001], pos: [0.3, 0.0, 0.895],
+               on_table: true}
   # Elliptic cones with impratio 10: under the default soft pyramidal cone a squeezed box creeps
   # down between the hands at ~3.7 cm/s whatever the squeeze force (tests/test_sim.py measures it);
   # here ~0.1 cm/s, for about 25% more physics time.
@@ -95,7 +98,7 @@ env:
 
   terminations:
     time_out: {func: time_out, time_out: true}
-    object_dropped: {func: object_dropped, params: {object_name: object, minimum_height: 0.58}}
+    object_dropped: {func: object_dropped, params: {object_name: object, minimum_height: 0.68}}   # 0.1 m below the top
     # A box knocked onto its side on the table (remove for a sphere: `env.terminations.object_tipped=null`).
     object_tipped: {func: object_tipped, params: {object_name: object, max_tilt: 1.0, max_lift: 0.03}}
     robot_fell: {func: root_height_below, params: {minimum_height: 0.5}}

@@ -39,7 +39,9 @@ class ObjectCfg:
     friction: list[float] = field(default_factory=lambda: [2.0, 0.005, 0.0001])
     """Sliding, torsional and rolling friction."""
     pos: list[float] = field(default_factory=lambda: [0.4, 0.0, 0.9])
-    """Rest position of the object's centre, world frame (m)."""
+    """Rest position of the object's centre, world frame (m); with ``on_table`` its height is derived."""
+    on_table: bool = False
+    """Rest upright on the scene's table: the centre's height becomes table top + half height."""
     rgba: list[float] = field(default_factory=lambda: [0.85, 0.45, 0.15, 1.0])
     """Colour."""
 

@@ -86,6 +86,15 @@ class SceneCfg:
     objects: dict[str, ObjectCfg] = field(default_factory=dict)
     """Free rigid objects by name (body, free joint and geom all take the name)."""
 
+    def __post_init__(self) -> None:
+        for name, obj in self.objects.items():
+            if not obj.on_table:
+                continue
+            if self.table is None:
+                raise ConfigError(f"scene.objects.{name}.on_table is true but the scene has no table (set scene.table)")
+            # Resting upright on the top, whatever the shape: a new shape needs no new height.
+            obj.pos = [obj.pos[0], obj.pos[1], self.table.top + obj.half_height]
+
 
 #: Name of the contact sensor group every scene gets for the robot's end-effectors.
 EE_SENSOR = "end_effectors"
