@@ -200,7 +200,8 @@ def test_repose_targets_lie_in_the_configured_ranges(bimanual_env):
 
 def _arm_ik_error(mjm, data, site: int, joints: list[int], target: np.ndarray, iters: int = 300) -> float:
     """Distance (m) left between ``site`` and ``target`` after damped least squares over ``joints``
-    (within their limits), starting from ``data``'s pose; plain MuJoCo kinematics."""
+    (within their limits), starting from ``data``'s pose, which it leaves at the solution; plain
+    MuJoCo kinematics."""
     qadr, dadr = mjm.jnt_qposadr[joints], mjm.jnt_dofadr[joints]
     lo, hi = mjm.jnt_range[joints].T
     jac = np.zeros((3, mjm.nv))
@@ -229,8 +230,47 @@ def test_hands_reach_the_repose_contacts_and_the_robot_clears_the_table(bimanual
                 if {c.geom1, c.geom2} & {table} and mjm.geom_bodyid[g] in robot_bodies}
     assert not touching, f"robot geoms touch the table at the default pose: {touching}"
     contacts = obj.default_pos + quat_apply(obj.default_quat.expand(2, 4), cmd.local_contacts[0])  # repose, (2, 3)
-    for e, side in enumerate(("left", "right")):
-        joints = [mjm.joint(n).id for n in env.robot.joint_names
-                  if n.startswith(side) and re.search("shoulder|elbow|wrist", n)]
+    for e, joints in enumerate(_arm_joints(env)):
         err = _arm_ik_error(mjm, data, env.robot.ee_site_ids[e], joints, contacts[e].numpy().astype(np.float64))
-        assert err < 0.01, f"{side} hand stays {err:.3f} m from its contact point {contacts[e].tolist()}"
+        assert err < 0.01, f"hand {e} stays {err:.3f} m from its contact point {contacts[e].tolist()}"
+
+
+def _arm_joints(env) -> list[list[int]]:
+    """MuJoCo joint ids of the left and the right arm (shoulder, elbow, wrist)."""
+    mjm = env.sim.mj_model
+    return [[mjm.joint(n).id for n in env.robot.joint_names if n.startswith(side) and re.search("shoulder|elbow|wrist", n)]
+            for side in ("left", "right")]
+
+
+def test_scripted_squeeze_lifts_and_holds_the_box():
+    # The repose task is physically possible through the policy's own action interface: hand
+    # targets by IK, gravity compensated for the soft arm PD (kp ~ 14 N m/rad sags by
+    # tau_gravity / kp), squeeze 4 cm into the faces, raise 15 cm, hold.
+    torch.manual_seed(0)  # object friction is drawn at start-up
+    env = make_env(small_task("Humanoid-Bimanual", 1, ("env.commands.object_pose.params.tasks=[repose]",)),
+                   device="cpu", verbose=False)
+    env.reset()
+    mjm, obj, arms = env.sim.mj_model, env.objects["object"], env.action_manager.terms["arms"]
+    data = mujoco.MjData(mjm)
+    data.qpos[:] = env.sim.qpos[0].numpy()
+    rest = obj.default_pos.numpy().astype(np.float64)
+    act_joints = [mjm.joint(env.robot.joint_names[j]).id for j in arms.joint_ids]
+    kp = mjm.actuator_gainprm[arms.actuator_ids, 0]
+    heights = {}
+    for phase, dy, dz, steps in (("approach", 0.05, 0.0, 50), ("squeeze", -0.04, 0.0, 50), ("lift", -0.04, 0.15, 100),
+                                 ("hold", -0.04, 0.15, 50)):
+        for e, joints in enumerate(_arm_joints(env)):
+            side = 1.0 if e == 0 else -1.0
+            _arm_ik_error(mjm, data, env.robot.ee_site_ids[e], joints, rest + [0.0, side * (0.1 + dy), dz])
+        data.qvel[:] = 0.0
+        mujoco.mj_forward(mjm, data)
+        q = data.qpos[mjm.jnt_qposadr[act_joints]] + data.qfrc_bias[mjm.jnt_dofadr[act_joints]] / kp
+        action = torch.tensor((q - arms.offset.numpy()) / arms.params.scale, dtype=torch.float32)[None]
+        for _ in range(steps):
+            env.step(action)
+        heights[phase] = float(obj.pos_w[0, 2]) - rest[2]
+    assert abs(heights["approach"]) < 0.005, heights          # untouched before the squeeze
+    # Lifted (3-8 cm over start-up friction draws: the soft PD lags the targets), then carried for
+    # 1 s without sliding back (tests/test_sim.py measures the slip itself per friction cone).
+    assert heights["lift"] > 0.025 and heights["hold"] > heights["lift"] - 0.01, heights
+    assert env.robot.ee_contact[0].all()
