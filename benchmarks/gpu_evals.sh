@@ -4,9 +4,10 @@
 #
 #   bash benchmarks/gpu_evals.sh STEPS "NAME TASK CHECKPOINT [key=value ...]" ["NAME ..." ...]
 #
-# NAME names the result (eval_NAME.json, eval_NAME.txt); at most $PARALLEL (default 6) run at
-# once; METRICS (comma-separated) picks the summary's columns. Observation noise is off (env.observations.policy.enable_corruption=false); NUM_ENVS
-# (default 1024) envs each; EVAL_TIMEOUT (seconds, default none) stops an evaluation that overruns.
+# NAME names the result (eval_NAME.json, eval_NAME.txt). Observation noise is off
+# (env.observations.policy.enable_corruption=false). Environment: PARALLEL (default 6) evaluations
+# at once; NUM_ENVS (default 1024) envs each; EVAL_TIMEOUT (seconds, default none) stops one that
+# overruns; METRICS (comma-separated) picks the summary's columns.
 set -uo pipefail
 STEPS=$1; shift
 OUT=${OUT:-out}; PARALLEL=${PARALLEL:-6}; DIR=${EVAL_DIR:-/tmp/ce_evals}
@@ -16,8 +17,9 @@ for SPEC in "$@"; do
   NAME=${ARGS[0]}
   while [ "$(jobs -rp | wc -l)" -ge "$PARALLEL" ]; do wait -n; done
   echo "eval $NAME: ${ARGS[*]:1}" >> "$DIR/specs.txt"
-  timeout "${EVAL_TIMEOUT:-0}" python play.py --task "${ARGS[1]}" --checkpoint "${ARGS[2]}" --num_envs "${NUM_ENVS:-1024}" --steps "$STEPS" \
-    --json "$DIR/eval_$NAME.json" env.observations.policy.enable_corruption=false "${ARGS[@]:3}" \
+  timeout "${EVAL_TIMEOUT:-0}" python play.py --task "${ARGS[1]}" --checkpoint "${ARGS[2]}" \
+    --num_envs "${NUM_ENVS:-1024}" --steps "$STEPS" --json "$DIR/eval_$NAME.json" \
+    env.observations.policy.enable_corruption=false "${ARGS[@]:3}" \
     > "$DIR/eval_$NAME.txt" 2>&1 &
 done
 wait
