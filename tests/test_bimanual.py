@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 import math
-import re
+import sys
+from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -13,6 +14,7 @@ import torch
 from contact_explicit.mdp import manipulation as mterms
 from contact_explicit.rl.runner import make_env
 from contact_explicit.sim import SceneCfg, build_scene
+from contact_explicit.sim.kinematics import chain_joints, site_ik
 from contact_explicit.sim.objects import ObjectCfg, TableCfg, contact_locations
 from contact_explicit.utils.config import ConfigError
 from contact_explicit.utils.math import quat_apply, quat_from_euler_xyz, quat_mul
@@ -198,24 +200,6 @@ def test_repose_targets_lie_in_the_configured_ranges(bimanual_env):
     assert pos.shape == (4, 3) and torch.allclose(quat.norm(dim=1), torch.ones(4), atol=1e-5)
 
 
-def _arm_ik_error(mjm, data, site: int, joints: list[int], target: np.ndarray, iters: int = 300) -> float:
-    """Distance (m) left between ``site`` and ``target`` after damped least squares over ``joints``
-    (within their limits), starting from ``data``'s pose, which it leaves at the solution; plain
-    MuJoCo kinematics."""
-    qadr, dadr = mjm.jnt_qposadr[joints], mjm.jnt_dofadr[joints]
-    lo, hi = mjm.jnt_range[joints].T
-    jac = np.zeros((3, mjm.nv))
-    for _ in range(iters):
-        mujoco.mj_kinematics(mjm, data)
-        mujoco.mj_comPos(mjm, data)
-        mujoco.mj_jacSite(mjm, data, jac, None, site)
-        err = target - data.site_xpos[site]
-        j = jac[:, dadr]
-        data.qpos[qadr] = np.clip(data.qpos[qadr] + 0.5 * j.T @ np.linalg.solve(j @ j.T + 1e-4 * np.eye(3), err), lo, hi)
-    mujoco.mj_kinematics(mjm, data)
-    return float(np.linalg.norm(target - data.site_xpos[site]))
-
-
 def test_hands_reach_the_repose_contacts_and_the_robot_clears_the_table(bimanual_env):
     # The task is only learnable if each arm can put its hand on its contact point of the box at
     # rest (the first scene had the box 9 cm out of reach); checked by IK on the task's model.
@@ -230,16 +214,20 @@ def test_hands_reach_the_repose_contacts_and_the_robot_clears_the_table(bimanual
                 if {c.geom1, c.geom2} & {table} and mjm.geom_bodyid[g] in robot_bodies}
     assert not touching, f"robot geoms touch the table at the default pose: {touching}"
     contacts = obj.default_pos + quat_apply(obj.default_quat.expand(2, 4), cmd.local_contacts[0])  # repose, (2, 3)
-    for e, joints in enumerate(_arm_joints(env)):
-        err = _arm_ik_error(mjm, data, env.robot.ee_site_ids[e], joints, contacts[e].numpy().astype(np.float64))
+    arms = _arm_joints(env)
+    names = [[mjm.joint(j).name for j in joints] for joints in arms]
+    assert [len(n) for n in names] == [7, 7] and all(n.startswith("left_") for n in names[0]), names
+    assert all(n.startswith("right_") for n in names[1]), names  # the waist is PD-held, not in the chain
+    for e, joints in enumerate(arms):
+        err = site_ik(mjm, data, env.robot.ee_site_ids[e], joints, contacts[e].numpy().astype(np.float64))
         assert err < 0.01, f"hand {e} stays {err:.3f} m from its contact point {contacts[e].tolist()}"
 
 
 def _arm_joints(env) -> list[list[int]]:
-    """MuJoCo joint ids of the left and the right arm (shoulder, elbow, wrist)."""
-    mjm = env.sim.mj_model
-    return [[mjm.joint(n).id for n in env.robot.joint_names if n.startswith(side) and re.search("shoulder|elbow|wrist", n)]
-            for side in ("left", "right")]
+    """Per hand, the MuJoCo joint ids of the arm the policy drives (its chain within the action term)."""
+    mjm, arms = env.sim.mj_model, env.action_manager.terms["arms"]
+    driven = [mjm.joint(env.robot.joint_names[j]).id for j in arms.joint_ids]
+    return [chain_joints(mjm, site, driven) for site in env.robot.ee_site_ids]
 
 
 def test_scripted_squeeze_lifts_and_holds_the_box():
@@ -261,7 +249,7 @@ def test_scripted_squeeze_lifts_and_holds_the_box():
                                  ("hold", -0.04, 0.15, 50)):
         for e, joints in enumerate(_arm_joints(env)):
             side = 1.0 if e == 0 else -1.0
-            _arm_ik_error(mjm, data, env.robot.ee_site_ids[e], joints, rest + [0.0, side * (0.1 + dy), dz])
+            site_ik(mjm, data, env.robot.ee_site_ids[e], joints, rest + [0.0, side * (0.1 + dy), dz])
         data.qvel[:] = 0.0
         mujoco.mj_forward(mjm, data)
         q = data.qpos[mjm.jnt_qposadr[act_joints]] + data.qfrc_bias[mjm.jnt_dofadr[act_joints]] / kp
@@ -274,3 +262,14 @@ def test_scripted_squeeze_lifts_and_holds_the_box():
     # 1 s without sliding back (tests/test_sim.py measures the slip itself per friction cone).
     assert heights["lift"] > 0.025 and heights["hold"] > heights["lift"] - 0.01, heights
     assert env.robot.ee_contact[0].all()
+
+
+def test_reach_survey_reports_shares_and_rejects_unknown_terms(capsys):
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+    import bimanual_reach
+
+    assert bimanual_reach.main(["--samples", "2"]) == 0
+    assert "2 repose targets: both contact points within 1 cm" in capsys.readouterr().out
+    with pytest.raises(SystemExit):
+        bimanual_reach.main(["--samples", "1", "--action", "legs"])
+    assert "has no action term 'legs'; it has: arms" in capsys.readouterr().err
