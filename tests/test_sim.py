@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import sys
 from pathlib import Path
 
@@ -124,3 +125,63 @@ def test_squeezed_box_slip_matches_mujoco(cone, impratio):
         assert slip > 0.02
     else:
         assert slip < 0.003
+
+
+SLIDE_XML = """
+<mujoco>
+  <option timestep="0.002"/>
+  <worldbody>
+    <geom type="plane" size="5 5 0.1" friction="1 0.005 0.0001"/>
+    <body pos="0 0 0.05"><freejoint/>
+      <geom name="box" type="box" size="0.05 0.05 0.05" mass="1" friction="0.3 0.005 0.0001" priority="1"/></body>
+  </worldbody>
+</mujoco>"""
+
+
+def test_sliding_friction_follows_geom_priority_and_per_world_values():
+    # A box pushed to 2 m/s on a floor of friction 1.0 slows at mu * g with mu its own friction,
+    # not the floor's: the priority rule the scene relies on (see PRIORITY_* in sim/scene.py),
+    # and the per-world friction that randomize_friction writes.
+    mjm = mujoco.MjModel.from_xml_string(SLIDE_XML)
+    sim = Simulation(mjm, SimCfg(dt=0.002, decimation=10), num_envs=2, device="cpu")
+    box = mjm.geom("box").id
+    sim.model_fields["geom_friction"][1, box, 0] = 0.6  # world 1 only
+    for _ in range(5):  # settle on the floor
+        sim.step()
+    sim.qvel[:, 0] = 2.0
+    start = sim.qvel[:, 0].clone()
+    for _ in range(10):  # 0.2 s
+        sim.step()
+    decel = (start - sim.qvel[:, 0]) / 0.2
+    assert decel.numpy() == pytest.approx([0.3 * 9.81, 0.6 * 9.81], rel=0.05)
+    d = mujoco.MjData(mjm)
+    for _ in range(50):
+        mujoco.mj_step(mjm, d)
+    d.qvel[0] = 2.0
+    for _ in range(100):
+        mujoco.mj_step(mjm, d)
+    assert abs(float(sim.qvel[0, 0]) - d.qvel[0]) < 1e-2
+
+
+def test_scene_contacts_take_the_configured_friction(scene):
+    from contact_explicit.sim.objects import ObjectCfg, TableCfg
+
+    # Feet on the floor slide with the feet's friction (the one domain randomisation varies) ...
+    mjm = copy.deepcopy(scene.model)
+    feet = [mjm.geom(ee.geom).id for ee in scene.robot.end_effectors]
+    mjm.geom_friction[feet, 0] = 0.4
+    d = mujoco.MjData(mjm)
+    d.qpos[:] = _initial_qpos(mjm, 1)[0]
+    d.qpos[2] = 0.3
+    mujoco.mj_forward(mjm, d)
+    foot_contacts = [c for c in d.contact[:d.ncon] if c.geom1 in feet or c.geom2 in feet]
+    assert foot_contacts and all(c.friction[0] == pytest.approx(0.4) for c in foot_contacts)
+    # ... and a box on a table with the table's, though the box's own friction (for the hands) is higher.
+    table = TableCfg(friction=[0.8, 0.005, 0.0001])
+    box = ObjectCfg(friction=[2.0, 0.005, 0.0001], pos=[0.3, 0.0, 0.0], on_table=True)
+    m = build_scene(SceneCfg(robot="g1_arms", table=table, objects={"object": box})).model
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    pair = {m.geom("table").id, m.geom("object").id}
+    under = [c for c in d.contact[:d.ncon] if {c.geom1, c.geom2} == pair]
+    assert under and all(c.friction[0] == pytest.approx(0.8) for c in under)

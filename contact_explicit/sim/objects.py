@@ -83,7 +83,7 @@ class TableCfg:
         return self.pos[2] + self.size[2]
 
 
-def add_object(spec: mujoco.MjSpec, name: str, cfg: ObjectCfg) -> None:
+def add_object(spec: mujoco.MjSpec, name: str, cfg: ObjectCfg, priority: int = 0) -> None:
     """Add ``cfg`` to ``spec`` as body ``name`` with free joint ``name`` and geom ``name``."""
     body = spec.worldbody.add_body(name=name, pos=cfg.pos)
     body.add_freejoint(name=name)
@@ -95,12 +95,13 @@ def add_object(spec: mujoco.MjSpec, name: str, cfg: ObjectCfg) -> None:
         kind, size = mujoco.mjtGeom.mjGEOM_SPHERE, [cfg.size[0], 0.0, 0.0]
     # contype/conaffinity 1/1: collides with the world and with the robot (robot geoms are 1/0).
     body.add_geom(name=name, type=kind, size=size, mass=cfg.mass, friction=cfg.friction, contype=1, conaffinity=1,
-                  condim=4, rgba=cfg.rgba)
+                  condim=4, rgba=cfg.rgba, priority=priority)
 
 
-def add_table(spec: mujoco.MjSpec, cfg: TableCfg) -> None:
+def add_table(spec: mujoco.MjSpec, cfg: TableCfg, priority: int = 0) -> None:
     spec.worldbody.add_geom(name="table", type=mujoco.mjtGeom.mjGEOM_BOX, pos=cfg.pos, size=cfg.size,
-                            friction=cfg.friction, contype=1, conaffinity=1, rgba=[0.55, 0.4, 0.3, 1.0])
+                            friction=cfg.friction, contype=1, conaffinity=1, rgba=[0.55, 0.4, 0.3, 1.0],
+                            priority=priority)
 
 
 # Geometry ---------------------------------------------------------------------------------

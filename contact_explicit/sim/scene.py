@@ -99,6 +99,15 @@ class SceneCfg:
 #: Name of the contact sensor group every scene gets for the robot's end-effectors.
 EE_SENSOR = "end_effectors"
 
+# MuJoCo gives a contact the friction of its higher-priority geom (the larger of the two only on a
+# tie), so without priorities a foot with friction 0.4 on a floor of 1.0 slides at 1.0 and
+# randomising foot friction below the floor's does nothing. Priorities make each configured
+# friction the one that acts: the end-effector's on the ground, the object's in the hands, the
+# table's under the object (and under the hands).
+PRIORITY_END_EFFECTOR = 1
+PRIORITY_OBJECT = 2
+PRIORITY_TABLE = 3
+
 
 @dataclass
 class SensorGroup:
@@ -186,9 +195,9 @@ def build_scene(cfg: SceneCfg) -> Scene:
     if robot.fixed_base:
         _fix_base(spec, robot)
     if cfg.table is not None:
-        add_table(spec, cfg.table)
+        add_table(spec, cfg.table, PRIORITY_TABLE)
     for name, obj in cfg.objects.items():
-        add_object(spec, name, obj)
+        add_object(spec, name, obj, PRIORITY_OBJECT)
     for i, box in enumerate(cfg.terrain.boxes):
         if len(box.pos) != 3 or len(box.size) != 3 or min(box.size) <= 0:
             raise ConfigError(f"scene.terrain.boxes[{i}]: pos needs 3 values and size 3 positive half-extents, "
@@ -203,6 +212,7 @@ def build_scene(cfg: SceneCfg) -> Scene:
         if ee.geom not in geom_names:
             raise ConfigError(f"robot '{robot.name}': end-effector '{ee.name}' names geom '{ee.geom}', "
                               f"which the MJCF lacks")
+        spec.geom(ee.geom).priority = PRIORITY_END_EFFECTOR
         _add_contact_sensor(spec, f"{EE_SENSOR}/{ee.name}", mujoco.mjtObj.mjOBJ_GEOM, ee.geom, force=True)
     groups[EE_SENSOR] = ([ee.name for ee in robot.end_effectors], True)
 
