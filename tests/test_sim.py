@@ -96,6 +96,13 @@ def test_num_envs_must_be_positive(scene):
         Simulation(scene.model, SimCfg(), num_envs=0, device="cpu")
 
 
+def test_bad_solver_options_name_the_key(scene):
+    with pytest.raises(ConfigError, match="sim.impratio must be > 0, got 0"):
+        Simulation(copy.deepcopy(scene.model), SimCfg(impratio=0.0), num_envs=1, device="cpu")
+    with pytest.raises(ConfigError, match="sim.cone: unknown cone 'round'; valid: pyramidal, elliptic"):
+        Simulation(copy.deepcopy(scene.model), SimCfg(cone="round"), num_envs=1, device="cpu")
+
+
 def test_mjcf_that_fails_to_compile_is_reported(tmp_path):
     bad = tmp_path / "bad.xml"
     bad.write_text("<mujoco><worldbody><body name='base'><geom type='box'/></body></worldbody></mujoco>")
