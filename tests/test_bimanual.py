@@ -17,7 +17,7 @@ from contact_explicit.sim import SceneCfg, build_scene
 from contact_explicit.sim.kinematics import chain_joints, site_ik
 from contact_explicit.sim.objects import ObjectCfg, TableCfg, contact_locations
 from contact_explicit.utils.config import ConfigError
-from contact_explicit.utils.math import quat_apply, quat_from_euler_xyz, quat_mul
+from contact_explicit.utils.math import quat_apply, quat_from_euler_xyz, quat_mul, yaw_from_quat
 from tests.conftest import small_task, train_and_play
 
 SHAPES = [("cuboid", [0.2, 0.2, 0.23]), ("cylinder", [0.06, 0.2]), ("sphere", [0.07])]
@@ -230,38 +230,64 @@ def _arm_joints(env) -> list[list[int]]:
     return [chain_joints(mjm, site, driven) for site in env.robot.ee_site_ids]
 
 
+class ScriptedHands:
+    """Drives both hands of a 1-env bimanual task through the policy's own action interface: hand
+    targets by IK (plain MuJoCo), gravity compensated because the soft arm PD (kp ~ 14 N m/rad)
+    sags by tau_gravity / kp."""
+
+    def __init__(self, task_name: str):
+        torch.manual_seed(0)  # object friction is drawn at start-up
+        self.env = make_env(small_task(task_name, 1), device="cpu", verbose=False)
+        self.env.reset()
+        env = self.env
+        self.mjm, self.arms = env.sim.mj_model, env.action_manager.terms["arms"]
+        self.obj = env.objects["object"]
+        self.data = mujoco.MjData(self.mjm)
+        self.data.qpos[:] = env.sim.qpos[0].numpy()
+        self.rest = self.obj.default_pos.numpy().astype(np.float64)
+        self._chains = _arm_joints(env)
+        self._driven = [self.mjm.joint(env.robot.joint_names[j]).id for j in self.arms.joint_ids]
+
+    def move(self, hand_offsets: list[list[float]], steps: int) -> None:
+        """Hold each hand's target (offset from the object's rest centre, world frame) for ``steps``."""
+        mjm, data, arms = self.mjm, self.data, self.arms
+        for site, joints, offset in zip(self.env.robot.ee_site_ids, self._chains, hand_offsets):
+            site_ik(mjm, data, site, joints, self.rest + offset)
+        data.qvel[:] = 0.0
+        mujoco.mj_forward(mjm, data)
+        kp = mjm.actuator_gainprm[arms.actuator_ids, 0]
+        q = data.qpos[mjm.jnt_qposadr[self._driven]] + data.qfrc_bias[mjm.jnt_dofadr[self._driven]] / kp
+        action = torch.tensor((q - arms.offset.numpy()) / arms.params.scale, dtype=torch.float32)[None]
+        for _ in range(steps):
+            self.env.step(action)
+
+
 def test_scripted_squeeze_lifts_and_holds_the_box():
-    # The repose task is physically possible through the policy's own action interface: hand
-    # targets by IK, gravity compensated for the soft arm PD (kp ~ 14 N m/rad sags by
-    # tau_gravity / kp), squeeze 4 cm into the faces, raise 15 cm, hold.
-    torch.manual_seed(0)  # object friction is drawn at start-up
-    env = make_env(small_task("Humanoid-Bimanual", 1, ("env.commands.object_pose.params.tasks=[repose]",)),
-                   device="cpu", verbose=False)
-    env.reset()
-    mjm, obj, arms = env.sim.mj_model, env.objects["object"], env.action_manager.terms["arms"]
-    data = mujoco.MjData(mjm)
-    data.qpos[:] = env.sim.qpos[0].numpy()
-    rest = obj.default_pos.numpy().astype(np.float64)
-    act_joints = [mjm.joint(env.robot.joint_names[j]).id for j in arms.joint_ids]
-    kp = mjm.actuator_gainprm[arms.actuator_ids, 0]
+    # Repose is physically possible: squeeze 4 cm into the side faces, raise 15 cm, hold.
+    hands = ScriptedHands("Humanoid-Bimanual")
     heights = {}
     for phase, dy, dz, steps in (("approach", 0.05, 0.0, 50), ("squeeze", -0.04, 0.0, 50), ("lift", -0.04, 0.15, 100),
                                  ("hold", -0.04, 0.15, 50)):
-        for e, joints in enumerate(_arm_joints(env)):
-            side = 1.0 if e == 0 else -1.0
-            site_ik(mjm, data, env.robot.ee_site_ids[e], joints, rest + [0.0, side * (0.1 + dy), dz])
-        data.qvel[:] = 0.0
-        mujoco.mj_forward(mjm, data)
-        q = data.qpos[mjm.jnt_qposadr[act_joints]] + data.qfrc_bias[mjm.jnt_dofadr[act_joints]] / kp
-        action = torch.tensor((q - arms.offset.numpy()) / arms.params.scale, dtype=torch.float32)[None]
-        for _ in range(steps):
-            env.step(action)
-        heights[phase] = float(obj.pos_w[0, 2]) - rest[2]
+        hands.move([[0.0, 0.1 + dy, dz], [0.0, -(0.1 + dy), dz]], steps)
+        heights[phase] = float(hands.obj.pos_w[0, 2]) - hands.rest[2]
     assert abs(heights["approach"]) < 0.005, heights          # untouched before the squeeze
     # Lifted (3-8 cm over start-up friction draws: the soft PD lags the targets), then carried for
     # 1 s without sliding back (tests/test_sim.py measures the slip itself per friction cone).
     assert heights["lift"] > 0.025 and heights["hold"] > heights["lift"] - 0.01, heights
-    assert env.robot.ee_contact[0].all()
+    assert hands.env.robot.ee_contact[0].all()
+
+
+def test_scripted_twist_turns_the_box_on_the_table():
+    # Reorient is physically possible: press the side faces off-centre (the reorient contact
+    # points, x = -/+0.05), slide the left hand 12 cm towards the robot and the right hand away,
+    # let go. The box turns the way the task asks (positive yaw; one stroke ~0.35 rad, the task
+    # asks 45 degrees per hold) and stays upright on the table.
+    hands = ScriptedHands("Humanoid-Bimanual")
+    for dy, dx, steps in ((0.05, 0.0, 50), (-0.04, 0.0, 50), (-0.04, -0.12, 100), (0.06, -0.12, 50)):
+        hands.move([[-0.05 + dx, 0.1 + dy, 0.0], [0.05 - dx, -(0.1 + dy), 0.0]], steps)
+    assert float(yaw_from_quat(hands.obj.quat_w)[0]) > 0.25
+    assert float(mterms.object_tilt(hands.obj.quat_w)[0]) < 0.05
+    assert abs(float(hands.obj.pos_w[0, 2]) - hands.rest[2]) < 0.01
 
 
 def test_reach_survey_reports_shares_and_rejects_unknown_terms(capsys):
