@@ -17,7 +17,6 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
 import sys
 import time
 from pathlib import Path
@@ -326,8 +325,7 @@ def write_json(path: Path, metrics: dict[str, float], task_name: str, checkpoint
 
 
 if __name__ == "__main__":
-    from contact_explicit.rl.distributed import NCCL_DEFAULTS
+    from contact_explicit.rl.distributed import set_nccl_defaults
 
-    for key, value in NCCL_DEFAULTS.items():
-        os.environ.setdefault(key, value)
+    set_nccl_defaults()
     sys.exit(main())

@@ -12,7 +12,6 @@ Trailing ``key.path=value`` arguments override any field of the task's YAML.
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 from datetime import datetime
 from pathlib import Path
@@ -128,8 +127,7 @@ def train(task, args) -> int:
 
 
 if __name__ == "__main__":
-    from contact_explicit.rl.distributed import NCCL_DEFAULTS
+    from contact_explicit.rl.distributed import set_nccl_defaults
 
-    for key, value in NCCL_DEFAULTS.items():
-        os.environ.setdefault(key, value)
+    set_nccl_defaults()
     sys.exit(main())

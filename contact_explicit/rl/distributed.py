@@ -19,6 +19,13 @@ from contact_explicit.utils.config import ConfigError
 NCCL_DEFAULTS = {"NCCL_NVLS_ENABLE": "0", "TORCH_SYMM_MEM_DISABLE_MULTICAST": "1", "NVSHMEM_DISABLE_NVLS": "1"}
 
 
+def set_nccl_defaults(environ: dict | None = None) -> None:
+    """Put :data:`NCCL_DEFAULTS` into ``environ`` (default ``os.environ``) where not set already."""
+    env = os.environ if environ is None else environ
+    for key, value in NCCL_DEFAULTS.items():
+        env.setdefault(key, value)
+
+
 @dataclass
 class DistributedContext:
     """What one process of a (possibly single-process) run uses."""
@@ -51,8 +58,7 @@ def distributed_context(device: str, seed: int, environ: dict | None = None) -> 
             raise ConfigError(f"--device {device} conflicts with torchrun: rank {rank} must use cuda:{local_rank} "
                               "(pass --device auto or cuda)")
         device = f"cuda:{local_rank}"
-        for k, v in NCCL_DEFAULTS.items():
-            env.setdefault(k, v)
+        set_nccl_defaults(env)
     else:
         device = resolve_device(device)
     return DistributedContext(world_size, rank, local_rank, device, seed + rank)
