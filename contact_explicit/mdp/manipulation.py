@@ -116,8 +116,9 @@ def object_tilt(quat_w: torch.Tensor) -> torch.Tensor:
 def object_tipped(env: "ManagerBasedRlEnv", max_tilt: float, max_lift: float = 0.03,
                   object_name: str = "object") -> torch.Tensor:
     """The object lies tipped over near its rest height: its z axis tilted more than ``max_tilt``
-    (rad) from the vertical while its centre is less than ``max_lift`` (m) above its rest height. A box knocked onto its side cannot be lifted or turned as planned; held in the air at
-    the same tilt it is not tipped. Not for spheres (they roll)."""
+    (rad) from the vertical while its centre is less than ``max_lift`` (m) above its rest height.
+    A box knocked onto its side cannot be lifted or turned as planned; held in the air at the same
+    tilt it is not tipped. Not for spheres (they roll)."""
     obj = _object(env, object_name)
     low = obj.pos_w[:, 2] < obj.default_pos[2] + max_lift
     return low & (object_tilt(obj.quat_w) > max_tilt)

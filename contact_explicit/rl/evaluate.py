@@ -205,16 +205,16 @@ class Evaluator:
                     pos_sum, rot_sum = self._pose_sums[name]
                     pos_sum += pos_e.sum()
                     rot_sum += rot_e.sum()
+                step = torch.stack([valid.to(f64), ham_e, err_e, count_e, pos_e, rot_e])  # (6, num_envs)
                 # Columns: this env's group (if the term has groups), then "all".
                 member = torch.ones(env.num_envs, 1, dtype=f64, device=env.device)
                 if name in self._groups:
-                    rows = torch.stack([valid.to(f64), ham_e, err_e, count_e, pos_e, rot_e, done.to(f64), fell.to(f64)])
+                    rows = torch.cat([step, done.to(f64)[None], fell.to(f64)[None]])  # GROUP_SUMS order
                     one_hot = torch.nn.functional.one_hot(group_of[name], len(self._groups[name])).to(f64)
                     self._group_sums[name] += rows @ one_hot
                     member = torch.cat([one_hot, member], dim=1)
                 run = self._ep_run[name]
-                run += torch.stack([valid.to(f64), ham_e, err_e, count_e, pos_e, rot_e,
-                                    term.goal_reached.to(f64)], dim=1)
+                run += torch.cat([step, term.goal_reached.to(f64)[None]]).T
                 self._close_episodes(name, done & (run[:, 0] > 0), member)
                 run.masked_fill_(done[:, None], 0.0)
 
