@@ -82,9 +82,12 @@ env:
         base_height: {func: base_height}
 
   rewards:
-    # The paper's pose reward (its constants are ours: the paper leaves them open).
-    object_pose: {func: object_pose_tracking, weight: 1.0,
-                  params: {command_name: object_pose, c_pos: 0.02, eps_pos: 0.02, c_rot: 0.1, eps_rot: 0.1}}
+    # The paper's pose reward (its constants are ours: the paper leaves them open). eps_pos 0.05
+    # rather than 0.02 keeps a usable slope at the box's resting distance from a target (~0.19 m
+    # on average): lifting it to 0.05 m pays 0.29 per step more than leaving it, against 0.19 with
+    # c = eps = 0.02; weight 2 lifts that above the noise of the hold and regulariser terms.
+    object_pose: {func: object_pose_tracking, weight: 2.0,
+                  params: {command_name: object_pose, c_pos: 0.05, eps_pos: 0.05, c_rot: 0.1, eps_rot: 0.1}}
     reach: {func: contact_reach, weight: 1.0, params: {command_name: object_pose, sigma: 0.2}}
     hold: {func: contact_hold, weight: 1.0, params: {command_name: object_pose, sigma: 0.2, alpha_hold: 1.0}}
     detach: {func: contact_detach, weight: 1.0, params: {command_name: object_pose}}
