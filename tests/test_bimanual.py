@@ -128,22 +128,32 @@ def test_repose_goal_advances_within_threshold(bimanual_env):
     assert not torch.equal(cmd.next_target_pos[1:], nxt[1:])
 
 
-def test_reorient_turns_by_the_angle_per_hold(bimanual_env):
+def test_reorient_turns_by_the_angle_per_hold_from_the_objects_heading(bimanual_env):
     env = bimanual_env
     env.reset()
     cmd = env.command_manager.get("object_pose")
     cmd.task.fill_(1)
     cmd.row.fill_(0)
     cmd.turns.zero_()
-    cmd.next_target_quat.copy_(cmd._reorient_target(torch.ones(4))[1])
     cmd._refresh()
     assert not cmd.indicator.any() and cmd.next_indicator.all()
-    # detach command over with the hands off the object: the first hold asks for a 45 degree turn
+    # The box stands turned by 0, 0.1, 0.3 and -0.2 rad (a missed or overshot turn).
+    obj = env.objects["object"]
+    heading = torch.tensor([0.0, 0.1, 0.3, -0.2])
+    zero = torch.zeros(4)
+    turned = quat_mul(obj.default_quat.expand(4, 4), quat_from_euler_xyz(zero, zero, heading))
+    obj.write_state(torch.ones(4, dtype=torch.bool), obj.default_pos.expand(4, 3), turned)
+    env.sim.forward()
+    # Detach command over with the hands off the object: each hold asks for 45 degrees more than
+    # the heading the box has now, and plans the turn after it 90 degrees on.
     cmd.time_left_contact.fill_(0.0)
     env.command_manager.compute(env.step_dt)
     assert cmd.indicator.all()
-    assert torch.allclose(cmd.rot_error, torch.full((4,), math.pi / 4), atol=1e-4)
     assert cmd.turns.tolist() == [1.0] * 4
+    assert torch.allclose(cmd.rot_error, torch.full((4,), math.pi / 4), atol=1e-4)
+    assert torch.allclose(yaw_from_quat(cmd.target_quat), heading + math.pi / 4, atol=1e-4)
+    assert torch.allclose(yaw_from_quat(cmd.next_target_quat), heading + math.pi / 2, atol=1e-4)
+    assert torch.allclose(cmd.target_pos, obj.default_pos.expand(4, 3))
 
 
 def test_object_drop_terminates(bimanual_env):

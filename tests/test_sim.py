@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import re
 import sys
 from pathlib import Path
 
@@ -11,12 +12,14 @@ import numpy as np
 import pytest
 import torch
 
+from contact_explicit.robots.robot_cfg import load_robot_cfg
 from contact_explicit.sim import SceneCfg, SimCfg, Simulation, build_scene
+from contact_explicit.sim.objects import ObjectCfg, TableCfg
 from contact_explicit.sim.scene import ContactSensorCfg
 from contact_explicit.utils.config import ConfigError
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
-import grasp_slip  # noqa: E402  (the grasp scene of benchmarks/grasp_slip.py)
+import grasp_slip
 
 
 @pytest.fixture(scope="module")
@@ -171,8 +174,6 @@ def test_sliding_friction_follows_geom_priority_and_per_world_values():
 
 
 def test_scene_contacts_take_the_configured_friction(scene):
-    from contact_explicit.sim.objects import ObjectCfg, TableCfg
-
     # Feet on the floor slide with the feet's friction (the one domain randomisation varies) ...
     mjm = copy.deepcopy(scene.model)
     feet = [mjm.geom(ee.geom).id for ee in scene.robot.end_effectors]
@@ -192,3 +193,50 @@ def test_scene_contacts_take_the_configured_friction(scene):
     pair = {m.geom("table").id, m.geom("object").id}
     under = [c for c in d.contact[:d.ncon] if {c.geom1, c.geom2} == pair]
     assert under and all(c.friction[0] == pytest.approx(0.8) for c in under)
+
+
+def _default_pose(m, d, robot: str) -> None:
+    """Write the robot config's default joint positions into ``d.qpos``."""
+    for pattern, value in load_robot_cfg(robot).default_joint_pos.items():
+        for j in range(m.njnt):
+            if re.fullmatch(pattern, m.joint(j).name):
+                d.qpos[m.jnt_qposadr[j]] = value
+
+
+@pytest.mark.parametrize("partner", [None, "object"])
+def test_end_effector_contacts_can_be_restricted_to_the_object(partner):
+    # Both hands rest on a table top; a box on the table touches the left hand only. Counting any
+    # contact, both hands report one; counting only the object's (scene.ee_contact_with), only the
+    # left. The batched backend's sensors agree with plain MuJoCo's contact list of the same state.
+    free = build_scene(SceneCfg(robot="g1_arms")).model
+    d = mujoco.MjData(free)
+    _default_pose(free, d, "g1_arms")                                 # hands held in front, clear of the body
+    mujoco.mj_forward(free, d)
+    lh, rh = d.site("left_hand").xpos.copy(), d.site("right_hand").xpos.copy()
+    radius = float(free.geom_size[free.geom("left_hand").id, 0])
+    top = lh[2] - radius + 0.002                                     # 2 mm into both hands
+    table = TableCfg(pos=[lh[0], 0.0, top / 2], size=[0.1, 0.35, top / 2])
+    box_y = lh[1] - radius + 0.002 - 0.1                              # its +y face 2 mm into the left hand
+    box = ObjectCfg(size=[0.2, 0.2, 0.23], pos=[lh[0], box_y, 0.0], on_table=True)
+    assert box_y - 0.1 > rh[1] + radius                              # clear of the right hand
+    scene = build_scene(SceneCfg(robot="g1_arms", table=table, objects={"object": box}, ee_contact_with=partner))
+    m = scene.model
+    d = mujoco.MjData(m)
+    _default_pose(m, d, "g1_arms")
+    mujoco.mj_forward(m, d)
+    hands = [m.geom(ee.geom).id for ee in scene.robot.end_effectors]
+    counted = {m.geom("object").id} if partner else {m.geom("object").id, m.geom("table").id}
+    truth = [any({c.geom1, c.geom2} & counted and h in (c.geom1, c.geom2) for c in d.contact[:d.ncon]) for h in hands]
+    assert truth == ([True, False] if partner else [True, True])
+
+    sim = Simulation(m, SimCfg(), num_envs=1, device="cpu")
+    sim.qpos[:] = torch.tensor(d.qpos, dtype=torch.float32)
+    sim.ctrl_target[:] = sim.qpos[:, 7:7 + m.nu]                     # robot joints follow its free joint
+    sim.step()                                                       # sensors are computed in the step
+    found = sim.sensordata[0, scene.sensors["end_effectors"].found_adr] > 0
+    assert found.tolist() == truth
+
+
+def test_ee_contact_with_must_name_a_scene_object():
+    with pytest.raises(ConfigError, match="scene.ee_contact_with: unknown object 'box'; scene objects: object"):
+        SceneCfg(robot="g1_arms", objects={"object": ObjectCfg()}, ee_contact_with="box")

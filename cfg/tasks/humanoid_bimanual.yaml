@@ -14,6 +14,9 @@ env:
     # Table top at 0.78 m, front edge 0.2 m ahead of the pelvis (the thighs reach x = 0.18): the
     # box's side faces are then within the arms' reach (tests/test_bimanual.py checks it by IK).
     table: {pos: [0.45, 0.0, 0.39], size: [0.25, 0.35, 0.39], friction: [0.8, 0.005, 0.0001]}
+    # The hands' contact goals are on the box: a hand on the table is not holding it (the impact
+    # penalty, which reads the same sensors, then sees only hand-box forces).
+    ee_contact_with: object
     objects:
       # Rest pose: upright on the table top, centre 0.3 m ahead of the pelvis (height from the table).
       object: {shape: cuboid, size: [0.2, 0.2, 0.23], mass: 0.6, friction: [2.0, 0.005, 0.0001], pos: [0.3, 0.0, 0.895],

@@ -212,10 +212,11 @@ class Articulation:
 
     @property
     def ee_contact(self) -> torch.Tensor:
-        """Whether each end-effector touches anything but the robot, (num_envs, num_ee) bool."""
+        """Whether each end-effector touches anything but the robot (only the object named by
+        ``scene.ee_contact_with`` when set), (num_envs, num_ee) bool."""
         return self.sim.sensordata[:, self._ee_found] > 0
 
     @property
     def ee_contact_force(self) -> torch.Tensor:
-        """Net contact force on each end-effector (contact frame, normal first), (num_envs, num_ee, 3)."""
+        """Net force of the contacts ``ee_contact`` counts (contact frame, normal first), (num_envs, num_ee, 3)."""
         return self.sim.sensordata[:, self._ee_force]

@@ -85,8 +85,14 @@ class SceneCfg:
     """A static table, for manipulation."""
     objects: dict[str, ObjectCfg] = field(default_factory=dict)
     """Free rigid objects by name (body, free joint and geom all take the name)."""
+    ee_contact_with: str | None = None
+    """Object whose contacts the end-effector sensors count (a manipulation task's contact goals are
+    on the object: a hand on the table is not holding it); None counts anything but the robot."""
 
     def __post_init__(self) -> None:
+        if self.ee_contact_with is not None and self.ee_contact_with not in self.objects:
+            raise ConfigError(f"scene.ee_contact_with: unknown object '{self.ee_contact_with}'; "
+                              f"scene objects: {', '.join(self.objects) or '(none)'}")
         for name, obj in self.objects.items():
             if not obj.on_table:
                 continue
@@ -130,15 +136,19 @@ class Scene:
     sensors: dict[str, SensorGroup]
 
 
-def _add_contact_sensor(spec: mujoco.MjSpec, name: str, objtype, objname: str, force: bool) -> None:
+def _add_contact_sensor(spec: mujoco.MjSpec, name: str, objtype, objname: str, force: bool,
+                        partner: str | None = None) -> None:
+    """Contact sensor on ``objname``; with ``partner`` (a body) only contacts with that body count."""
     found, forcebit = 1 << int(mujoco.mjtConDataField.mjCONDATA_FOUND), 1 << int(mujoco.mjtConDataField.mjCONDATA_FORCE)
     reduce = 3 if force else 1  # netforce sums all matching contacts; mindist keeps one
+    ref = {} if partner is None else {"reftype": mujoco.mjtObj.mjOBJ_BODY, "refname": partner}
     spec.add_sensor(
         name=name,
         type=mujoco.mjtSensor.mjSENS_CONTACT,
         objtype=objtype,
         objname=objname,
         intprm=[found | (forcebit if force else 0), reduce, 1],
+        **ref,
     )
 
 
@@ -213,7 +223,8 @@ def build_scene(cfg: SceneCfg) -> Scene:
             raise ConfigError(f"robot '{robot.name}': end-effector '{ee.name}' names geom '{ee.geom}', "
                               f"which the MJCF lacks")
         spec.geom(ee.geom).priority = PRIORITY_END_EFFECTOR
-        _add_contact_sensor(spec, f"{EE_SENSOR}/{ee.name}", mujoco.mjtObj.mjOBJ_GEOM, ee.geom, force=True)
+        _add_contact_sensor(spec, f"{EE_SENSOR}/{ee.name}", mujoco.mjtObj.mjOBJ_GEOM, ee.geom, force=True,
+                            partner=cfg.ee_contact_with)
     groups[EE_SENSOR] = ([ee.name for ee in robot.end_effectors], True)
 
     body_names = [b.name for b in spec.bodies if b.name and b.name != "world"]

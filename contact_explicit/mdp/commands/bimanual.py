@@ -7,8 +7,10 @@ Two tasks, drawn per environment:
   the air; a new target is drawn whenever the object is within ``pos_threshold`` and
   ``rot_threshold`` of the current one.
 * ``reorient``: the hands alternate between a detach command and a hold command. Each hold
-  command asks for the object to turn ``reorient_angle`` about the vertical, on the table; the
-  plan moves on to detach once that pose is reached (or the plan is overdue).
+  command asks for the object to turn ``reorient_angle`` about the vertical, on the table, from
+  the heading it has when the hold begins (the plan is re-anchored on the object, so one missed
+  turn does not leave every later target further out of reach); the plan moves on to detach once
+  that pose is reached (or the plan is overdue).
 
 Contact locations are fixed points in the object frame (computed from the object's surface
 with trimesh, ``contact_offset`` outside it), so they move with the object. Target poses are
@@ -28,7 +30,8 @@ from contact_explicit.mdp.commands.contact_goal import ContactGoalBase
 from contact_explicit.mdp.events import range_bounds
 from contact_explicit.sim.objects import contact_locations
 from contact_explicit.utils.config import ConfigError
-from contact_explicit.utils.math import quat_angle_error, quat_apply, quat_from_euler_xyz, quat_mul
+from contact_explicit.utils.math import (quat_angle_error, quat_apply, quat_conjugate, quat_from_euler_xyz, quat_mul,
+                                         yaw_from_quat)
 
 TASKS = ("repose", "reorient")
 
@@ -131,7 +134,8 @@ class BimanualObjectCommand(ContactGoalBase):
         """Contact-command counter since reset, (num_envs,)."""
         self.overdue = torch.zeros(N, device=dev)
         self.turns = torch.zeros(N, device=dev)
-        """Reorient: number of turns asked so far, (num_envs,)."""
+        """Reorient: number of turns asked so far (hold commands begun), (num_envs,)."""
+        self._zero_heading = torch.zeros(N, device=dev)
         self.target_pos = torch.zeros(N, 3, device=dev)
         """Object target position, world frame, (num_envs, 3)."""
         self.target_quat = torch.zeros(N, 4, device=dev)
@@ -173,23 +177,35 @@ class BimanualObjectCommand(ContactGoalBase):
         idx = torch.randint(self._bank_pos.shape[0], (self.num_envs,), device=self.device)
         return self._bank_pos[idx], self._bank_quat[idx]
 
-    def _reorient_target(self, turns: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    def _reorient_target(self, heading: torch.Tensor, turns: int) -> tuple[torch.Tensor, torch.Tensor]:
+        """The rest pose turned about the vertical by ``heading`` (num_envs,) plus ``turns`` turns."""
         rest_pos, rest_quat = self._rest()
-        half = 0.5 * self.params.reorient_angle * turns
+        half = 0.5 * (heading + self.params.reorient_angle * turns)
         zero = torch.zeros_like(half)
         yaw = torch.stack([torch.cos(half), zero, zero, torch.sin(half)], dim=-1)
         return rest_pos, quat_mul(rest_quat, yaw)
 
-    def _advance_targets(self, mask: torch.Tensor) -> None:
-        """Make the next target current and draw a new next target where ``mask`` is set."""
+    @property
+    def heading(self) -> torch.Tensor:
+        """The object's turn about the vertical from its rest orientation (rad), (num_envs,)."""
+        rest_quat = self.object.default_quat.expand(self.num_envs, 4)
+        return yaw_from_quat(quat_mul(quat_conjugate(rest_quat), self.object.quat_w))
+
+    def _set_targets(self, mask: torch.Tensor, pos, quat, next_pos, next_quat) -> None:
         m = mask[:, None]
-        self.target_pos.copy_(torch.where(m, self.next_target_pos, self.target_pos))
-        self.target_quat.copy_(torch.where(m, self.next_target_quat, self.target_quat))
-        rep_pos, rep_quat = self._repose_target()
-        reo_pos, reo_quat = self._reorient_target(self.turns + 1)
-        is_repose = (self.task == 0)[:, None]
-        self.next_target_pos.copy_(torch.where(m, torch.where(is_repose, rep_pos, reo_pos), self.next_target_pos))
-        self.next_target_quat.copy_(torch.where(m, torch.where(is_repose, rep_quat, reo_quat), self.next_target_quat))
+        self.target_pos.copy_(torch.where(m, pos, self.target_pos))
+        self.target_quat.copy_(torch.where(m, quat, self.target_quat))
+        self.next_target_pos.copy_(torch.where(m, next_pos, self.next_target_pos))
+        self.next_target_quat.copy_(torch.where(m, next_quat, self.next_target_quat))
+
+    def _advance_repose(self, mask: torch.Tensor) -> None:
+        """Make the next repose target current and draw a new next one where ``mask`` is set."""
+        self._set_targets(mask, self.next_target_pos, self.next_target_quat, *self._repose_target())
+
+    def _plan_turn(self, mask: torch.Tensor) -> None:
+        """Reorient: one turn from the object's heading now, and the turn after it, where ``mask`` is set."""
+        heading = self.heading
+        self._set_targets(mask, *self._reorient_target(heading, 1), *self._reorient_target(heading, 2))
 
     # Errors --------------------------------------------------------------------------------
 
@@ -252,7 +268,8 @@ class BimanualObjectCommand(ContactGoalBase):
         # Reorient asks for the next turn when a detach command ends and a hold begins.
         starts_hold = advance & ~is_repose & ~holding
         self.turns += starts_hold.float()
-        self._advance_targets(torch.where(is_repose, reached, starts_hold))
+        self._advance_repose(is_repose & reached)
+        self._plan_turn(starts_hold)
         self.row += advance.long()
         self._draw_duration(advance, p.command_duration)
         self._refresh()
@@ -264,17 +281,12 @@ class BimanualObjectCommand(ContactGoalBase):
         self.row.masked_fill_(env_mask, 0)
         self.overdue.masked_fill_(env_mask, 0.0)
         self.turns.masked_fill_(env_mask, 0.0)
-        # Current target: a repose pose, or (reorient) the rest pose until the first hold.
-        rep_pos, rep_quat = self._repose_target()
-        rest_pos, rest_quat = self._rest()
-        is_repose = (self.task == 0)[:, None]
-        m = env_mask[:, None]
-        self.target_pos.copy_(torch.where(m, torch.where(is_repose, rep_pos, rest_pos), self.target_pos))
-        self.target_quat.copy_(torch.where(m, torch.where(is_repose, rep_quat, rest_quat), self.target_quat))
-        rep_pos, rep_quat = self._repose_target()
-        reo_pos, reo_quat = self._reorient_target(torch.ones(self.num_envs, device=self.device))
-        self.next_target_pos.copy_(torch.where(m, torch.where(is_repose, rep_pos, reo_pos), self.next_target_pos))
-        self.next_target_quat.copy_(torch.where(m, torch.where(is_repose, rep_quat, reo_quat), self.next_target_quat))
+        # Repose: two targets from the bank. Reorient: the rest pose until the first hold, then one
+        # turn from rest (the object is reset to its rest pose with the robot).
+        is_repose = self.task == 0
+        self._set_targets(env_mask & is_repose, *self._repose_target(), *self._repose_target())
+        rest = self._zero_heading
+        self._set_targets(env_mask & ~is_repose, *self._reorient_target(rest, 0), *self._reorient_target(rest, 1))
         self._draw_duration(env_mask, self.params.command_duration)
 
     def refresh(self) -> None:
