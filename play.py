@@ -113,6 +113,10 @@ def play(task: Any, args: argparse.Namespace, checkpoint: Path | None) -> int:
     from contact_explicit.rl.runner import load_policy, make_env
 
     torch.manual_seed(task.seed)
+    # Curricula schedule training (e.g. shrunk target ranges at the start); evaluation runs the task as defined.
+    if task.env.curriculum:
+        print(f"[{task.name}] curricula off for evaluation: {', '.join(task.env.curriculum)}")
+        task.env.curriculum = {}
     env = make_env(task, device=args.device, verbose=False)
     # Checks the checkpoint against the task it was trained for and this env's sizes (ConfigError).
     runner, policy = load_policy(env, task, checkpoint, trained_for=args.from_task)

@@ -39,7 +39,9 @@ def main(argv=None) -> int:
 
     torch.manual_seed(args.seed)
     try:
-        env = make_env(load_task(args.task, [*args.overrides, "env.num_envs=1"]), device="cpu", verbose=False)
+        task = load_task(args.task, [*args.overrides, "env.num_envs=1"])
+        task.env.curriculum = {}   # the task's full ranges, not a training curriculum's start
+        env = make_env(task, device="cpu", verbose=False)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2

@@ -17,7 +17,7 @@ from contact_explicit.sim import SceneCfg, build_scene
 from contact_explicit.sim.kinematics import chain_joints, site_ik
 from contact_explicit.sim.objects import ObjectCfg, TableCfg, contact_locations
 from contact_explicit.utils.config import ConfigError
-from contact_explicit.utils.math import quat_apply, quat_from_euler_xyz, quat_mul, yaw_from_quat
+from contact_explicit.utils.math import quat_angle_error, quat_apply, quat_from_euler_xyz, quat_mul, yaw_from_quat
 from tests.conftest import small_task, train_and_play
 
 SHAPES = [("cuboid", [0.2, 0.2, 0.23]), ("cylinder", [0.06, 0.2]), ("sphere", [0.07])]
@@ -192,17 +192,53 @@ def test_one_hot_baseline_sees_task_and_size_not_contacts():
     assert torch.allclose(size[0], torch.tensor([0.2, 0.2, 0.23]))
 
 
-def test_bimanual_trains_and_plays(tmp_path):
+def test_bimanual_trains_and_plays(tmp_path, capsys):
     metrics = train_and_play(tmp_path, "Humanoid-Bimanual-Repose", num_envs=2, play_steps=40)
+    assert "curricula off for evaluation: repose_ranges" in capsys.readouterr().out
     assert 0.0 <= metrics["hamming_distance"] <= 1.0
     assert metrics["object_pos_error"] > 0.0 and 0.0 <= metrics["object_rot_error"] <= math.pi
 
+def _bank_offsets(cmd) -> tuple[torch.Tensor, torch.Tensor]:
+    """Target bank as position offsets from rest (size, 3) and rotation angles from rest (size,)."""
+    rest_quat = cmd.object.default_quat.expand(cmd._bank_quat.shape[0], 4)
+    return cmd._bank_pos - cmd.object.default_pos, quat_angle_error(cmd._bank_quat, rest_quat)
+
+
 def test_repose_targets_lie_in_the_configured_ranges(bimanual_env):
     cmd = bimanual_env.command_manager.get("object_pose")
-    rest = cmd.object.default_pos
-    d = cmd._bank_pos - rest
+    cmd.set_range_scale(1.0)
+    d, angle = _bank_offsets(cmd)
     assert ((d[:, 0] >= 0.0) & (d[:, 0] <= 0.1)).all() and ((d[:, 1] >= -0.15) & (d[:, 1] <= 0.15)).all()
     assert ((d[:, 2] >= 0.05) & (d[:, 2] <= 0.25)).all()
+    assert d[:, 2].max() > 0.24 and d[:, 1].min() < -0.14 and angle.max() > 0.9   # the ranges are filled
+
+
+def test_range_curriculum_starts_with_a_short_lift_and_follows_the_goals_reached():
+    env = make_env(small_task("Humanoid-Bimanual", 4), device="cpu", verbose=False)
+    cmd = env.command_manager.get("object_pose")
+    term = env.curriculum_manager.terms["repose_ranges"]
+    # Start (scale 0): every target is the ranges' point nearest the rest pose, 5 cm straight up.
+    d, angle = _bank_offsets(cmd)
+    assert torch.allclose(d, torch.tensor([0.0, 0.0, 0.05]).expand_as(d), atol=1e-6) and angle.max() < 1e-3
+
+    def episodes_end(goals: float, steps: int = 240) -> float:
+        cmd.task.fill_(0)
+        cmd.metrics["pose_goals_reached"].fill_(goals)
+        env.common_step_counter += steps
+        return term(env, torch.ones(4, dtype=torch.bool))
+
+    assert episodes_end(5.0) == pytest.approx(0.1)                # >= 3 goals per episode: wider
+    d, angle = _bank_offsets(cmd)
+    assert (d[:, 1].abs() <= 0.015 + 1e-6).all() and (d[:, 2] <= 0.07 + 1e-6).all() and d[:, 1].abs().max() > 0.014
+    assert episodes_end(1.0, steps=10) == pytest.approx(0.1)      # no decision before the interval is up
+    assert episodes_end(1.0) == pytest.approx(0.1)                # 1 goal per episode: between the thresholds
+    assert episodes_end(0.0) == pytest.approx(0.0)                # < 0.5 goals: narrower, not below start
+    assert episodes_end(0.0) == pytest.approx(0.0)
+    for _ in range(12):
+        scale = episodes_end(4.0)
+    assert scale == pytest.approx(1.0)                            # capped at the configured ranges
+    with pytest.raises(ConfigError, match="range scale must be in"):
+        cmd.set_range_scale(1.5)
     # roll, pitch, yaw each within 0.6 rad: the composed rotation is at most their sum, 1.8 rad
     angle = 2 * torch.atan2(cmd._bank_quat[:, 1:].norm(dim=1), cmd._bank_quat[:, 0].abs())
     assert angle.max() <= 1.8 + 1e-5 and angle.mean() > 0.3

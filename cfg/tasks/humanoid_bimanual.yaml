@@ -109,6 +109,12 @@ env:
     object_tipped: {func: object_tipped, params: {object_name: object, max_tilt: 1.0, max_lift: 0.03}}
     robot_fell: {func: root_height_below, params: {minimum_height: 0.5}}
 
+  curriculum:
+    # Repose targets start as one short lift of the box as it stands (scale 0: 5 cm up, no turn)
+    # and widen to the ranges above as the policy reaches them; play.py evaluates the full ranges.
+    repose_ranges: {func: PoseRangeCurriculum, params: {command_name: object_pose, start: 0.0, step: 0.1,
+                                                        promote_goals: 3.0, demote_goals: 0.5, interval: 240}}
+
   events:
     object_friction: {func: randomize_friction, mode: startup, params: {friction_range: [1.5, 2.5], geoms: object}}
     motor_strength: {func: randomize_actuator_gains, mode: startup,

@@ -1,10 +1,14 @@
-"""Curriculum terms: ``func(env, env_mask, **params)``, returning a value to log."""
+"""Curriculum terms: ``func(env, env_mask, **params)`` (or a ManagerTerm class), returning a value to log."""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import torch
+
+from contact_explicit.managers.manager_base import ManagerTerm
+from contact_explicit.utils.config import ConfigError
 
 if TYPE_CHECKING:
     from contact_explicit.envs import ManagerBasedRlEnv
@@ -17,3 +21,66 @@ def modify_reward_weight(env: "ManagerBasedRlEnv", env_mask: torch.Tensor, term_
     if env.common_step_counter >= num_steps:
         cfg.weight = weight
     return cfg.weight
+
+
+class PoseRangeCurriculum(ManagerTerm):
+    """Grows the repose target ranges of an object-pose command as the policy reaches its goals.
+
+    Training starts with the ranges shrunk to ``start`` about their points nearest the rest pose
+    (at 0: every target is a short lift of the box as it stands) and moves the scale by ``step``
+    every ``interval`` env steps: up when the repose episodes that ended meanwhile reached at
+    least ``promote_goals`` pose goals on average, down when they reached fewer than
+    ``demote_goals``. Reading those two sums is the term's one host sync per interval. Play and
+    evaluation drop curricula (``play.py``), so they see the task's full ranges.
+    """
+
+    @dataclass
+    class Params:
+        command_name: str = "object_pose"
+        """Object-pose command whose repose ranges are scaled (needs ``set_range_scale``)."""
+        start: float = 0.0
+        """Range scale at the start of training (also the lowest it goes)."""
+        step: float = 0.1
+        """Change of the scale per decision."""
+        promote_goals: float = 3.0
+        """Mean pose goals per ended repose episode at or above which the ranges grow ..."""
+        demote_goals: float = 0.5
+        """... and below which they shrink."""
+        interval: int = 240
+        """Env steps between decisions."""
+
+    def __init__(self, env, cfg, name=""):
+        super().__init__(env, cfg, name)
+        p = self.params
+        cmd = env.command_manager.get(p.command_name)
+        if not hasattr(cmd, "set_range_scale"):
+            raise ConfigError(f"{name}.params.command_name: command '{p.command_name}' has no repose ranges to scale")
+        if not (0.0 <= p.start <= 1.0 and p.step > 0 and p.demote_goals <= p.promote_goals and p.interval > 0):
+            raise ConfigError(f"{name}.params: need 0 <= start <= 1, step > 0, demote_goals <= promote_goals and "
+                              f"interval > 0; got {p}")
+        self.command = cmd
+        cmd.set_range_scale(p.start)
+        self._goals = torch.zeros((), device=self.device)
+        self._episodes = torch.zeros((), device=self.device)
+        self._last_decision = env.common_step_counter
+
+    def __call__(self, env: "ManagerBasedRlEnv", env_mask: torch.Tensor) -> float:
+        p, cmd = self.params, self.command
+        ended = env_mask & (cmd.task == 0)
+        self._goals += (cmd.metrics["pose_goals_reached"] * ended).sum()
+        self._episodes += ended.sum()
+        if env.common_step_counter - self._last_decision >= p.interval:
+            self._last_decision = env.common_step_counter
+            episodes = int(self._episodes.item())
+            if episodes > 0:
+                mean = float(self._goals.item()) / episodes
+                scale = cmd.range_scale
+                if mean >= p.promote_goals:
+                    scale = min(1.0, scale + p.step)
+                elif mean < p.demote_goals:
+                    scale = max(p.start, scale - p.step)
+                if scale != cmd.range_scale:
+                    cmd.set_range_scale(scale)
+                self._goals.zero_()
+                self._episodes.zero_()
+        return cmd.range_scale

@@ -84,6 +84,9 @@ class BimanualObjectCommand(ContactGoalBase):
         """... and this rotation error (rad)."""
         target_bank_size: int = 65536
         """Repose targets drawn once from the ranges and then picked at random (>> num_envs)."""
+        range_scale: float = 1.0
+        """Scale of the repose ranges about their points nearest the rest pose (1: as configured;
+        a curriculum, mdp.PoseRangeCurriculum, grows it during training)."""
         advance_requires_contact: bool = True
         """Contact commands advance only when the hands' contacts equal I_1."""
         max_overdue_s: float = 2.0
@@ -167,11 +170,25 @@ class BimanualObjectCommand(ContactGoalBase):
     def _build_target_bank(self, size: int) -> None:
         """Draw ``size`` repose targets once; each step then picks from them with one gather
         instead of sampling and composing rotations for every environment."""
-        rest_pos, rest_quat = self.object.default_pos, self.object.default_quat
-        dp = torch.rand(size, 3, device=self.device) * (self._pos_hi - self._pos_lo) + self._pos_lo
-        rpy = torch.rand(size, 3, device=self.device) * (self._rot_hi - self._rot_lo) + self._rot_lo
-        self._bank_pos = rest_pos + dp
-        self._bank_quat = quat_mul(rest_quat.expand(size, 4), quat_from_euler_xyz(rpy[:, 0], rpy[:, 1], rpy[:, 2]))
+        lo = torch.cat([self._pos_lo, self._rot_lo])
+        hi = torch.cat([self._pos_hi, self._rot_hi])
+        self._bank_offsets = torch.rand(size, 6, device=self.device) * (hi - lo) + lo
+        """Position offsets and roll-pitch-yaw at range scale 1, (size, 6)."""
+        # The point of each range nearest the rest pose: where a shrunk range ends up.
+        self._range_origin = torch.clamp(torch.zeros(6, device=self.device), lo, hi)
+        self.set_range_scale(self.params.range_scale)
+
+    def set_range_scale(self, scale: float) -> None:
+        """Shrink (scale < 1) the repose ranges about their points nearest the rest pose; rebuilds
+        the target bank, so call it between decisions, not every step."""
+        if not 0.0 <= scale <= 1.0:
+            raise ConfigError(f"{self.name}: range scale must be in [0, 1], got {scale}")
+        self.range_scale = float(scale)
+        o = self._range_origin + scale * (self._bank_offsets - self._range_origin)
+        size = o.shape[0]
+        self._bank_pos = self.object.default_pos + o[:, :3]
+        self._bank_quat = quat_mul(self.object.default_quat.expand(size, 4),
+                                   quat_from_euler_xyz(o[:, 3], o[:, 4], o[:, 5]))
 
     def _repose_target(self) -> tuple[torch.Tensor, torch.Tensor]:
         idx = torch.randint(self._bank_pos.shape[0], (self.num_envs,), device=self.device)
