@@ -48,9 +48,14 @@ def test_contact_points_lie_on_the_surface(shape, size, offset):
     assert np.abs(dist - offset).max() < tol + (1e-6 if offset == 0 else 0.0005)
 
 
-def test_box_face_points_for_the_hands():
+def test_box_face_points_for_the_hands(bimanual_env):
     pts = contact_locations(ObjectCfg(), np.zeros((2, 3)), np.array([[0, 1, 0], [0, -1, 0]]), 0.005)
     assert np.allclose(pts, [[0, 0.105, 0], [0, -0.105, 0]], atol=1e-9)
+    # The command's locations are where the hands' sites (sphere centres, r 0.035) are when the
+    # hands touch those points: repose on the faces' centres, reorient 5 cm off-centre.
+    local = bimanual_env.command_manager.get("object_pose").local_contacts
+    assert torch.allclose(local[0], torch.tensor([[0.0, 0.14, 0.0], [0.0, -0.14, 0.0]]), atol=1e-6)
+    assert torch.allclose(local[1], torch.tensor([[-0.05, 0.14, 0.0], [0.05, -0.14, 0.0]]), atol=1e-6)
 
 
 def test_bad_objects_are_rejected():

@@ -143,10 +143,12 @@ def ray_surface(mesh: trimesh.Trimesh, origins: np.ndarray, directions: np.ndarr
     return points, mesh.face_normals[first]
 
 
-def contact_locations(cfg: ObjectCfg, origins: np.ndarray, directions: np.ndarray, offset: float) -> np.ndarray:
-    """Contact locations in the object frame, ``offset`` outside the surface, (n, 3)."""
+def contact_locations(cfg: ObjectCfg, origins: np.ndarray, directions: np.ndarray,
+                      offset: float | np.ndarray) -> np.ndarray:
+    """Contact locations in the object frame, ``offset`` (one, or one per ray) outside the surface
+    along its normal, (n, 3)."""
     points, normals = ray_surface(object_mesh(cfg), np.asarray(origins, float), np.asarray(directions, float))
-    return points + offset * normals
+    return points + np.asarray(offset, float).reshape(-1, 1) * normals
 
 
 # Batched view -----------------------------------------------------------------------------

@@ -12,8 +12,9 @@ Two tasks, drawn per environment:
   turn does not leave every later target further out of reach); the plan moves on to detach once
   that pose is reached (or the plan is overdue).
 
-Contact locations are fixed points in the object frame (computed from the object's surface
-with trimesh, ``contact_offset`` outside it), so they move with the object. Target poses are
+Contact locations are fixed points in the object frame, so they move with the object: a point
+``contact_offset`` outside the surface (trimesh, any shape), pushed out along the normal to where
+the hand's site is when the hand touches it (``ee_site_offset``). Target poses are
 relative to the object's rest pose: positions offset in the world frame from the rest position,
 orientations as roll-pitch-yaw from the rest orientation.
 """
@@ -62,7 +63,12 @@ class BimanualObjectCommand(ContactGoalBase):
         delta: float = 0.3
         """Reach window at the end of an air command (s)."""
         contact_offset: float = 0.005
-        """Contact locations lie this far outside the surface (m)."""
+        """Contact points lie this far outside the surface (m)."""
+        ee_site_offset: float | None = None
+        """Distance from an end-effector's site to its touching surface (m); None uses the contact
+        geom's radius (a sphere hand's site is its centre). Each contact location is where the site
+        is when the hand touches its contact point, as the locomotion commands place footholds at
+        the foot centre's height, so the distance rewards and the contact-location error reach 0."""
         repose_contacts: list[HandContactCfg] = field(default_factory=lambda: [
             HandContactCfg(direction=[0.0, 1.0, 0.0]), HandContactCfg(direction=[0.0, -1.0, 0.0])])
         """Per hand (robot end-effector order): contact ray for repose (two opposite faces)."""
@@ -115,12 +121,16 @@ class BimanualObjectCommand(ContactGoalBase):
         for t, w in zip(p.tasks, weights):
             probs[TASKS.index(t)] = w
         self._task_probs = probs.to(self.device)
-        # Contact points in the object frame: (num_tasks, num_ee, 3).
+        # Contact locations of the end-effector sites in the object frame: (num_tasks, num_ee, 3).
+        if p.ee_site_offset is None:
+            site_offset = env.sim.mj_model.geom_size[env.robot.ee_geom_ids, 0]
+        else:
+            site_offset = np.full(E, p.ee_site_offset)
         local = []
         for key in ("repose_contacts", "reorient_contacts"):
             rays = getattr(p, key)
             local.append(contact_locations(self.object.cfg, np.array([r.origin for r in rays]),
-                                           np.array([r.direction for r in rays]), p.contact_offset))
+                                           np.array([r.direction for r in rays]), p.contact_offset + site_offset))
         self.local_contacts = torch.tensor(np.stack(local), dtype=torch.float32, device=self.device)
 
         try:
