@@ -56,9 +56,12 @@ class EpisodeLog:
         self.count += done_f.sum()
 
     def flush(self) -> dict[str, torch.Tensor]:
-        if self.keys is None:
+        """Means over the episodes finished since the last flush; nothing when none finished (a
+        window without episodes is no measurement, not a zero). Reading the count is one host
+        sync per log window; rsl-rl's logger reads every logged value anyway."""
+        if self.keys is None or not bool(self.count > 0):
             return {}
-        means = self.sums / self.count.clamp(min=1)
+        means = self.sums / self.count
         out = dict(zip(self.keys, means.unbind(0)))
         # Zeroed in place: buffers created under torch.inference_mode (rollouts) must not be
         # replaced by tensors that later in-place updates outside it cannot touch.
