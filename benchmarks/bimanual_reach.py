@@ -30,9 +30,10 @@ def main(argv=None) -> int:
 
     import mujoco
     import torch
+    from scripted_lift import arm_chains
 
     from contact_explicit.rl.runner import make_env
-    from contact_explicit.sim.kinematics import chain_joints, site_ik
+    from contact_explicit.sim.kinematics import site_ik
     from contact_explicit.tasks import load_task
     from contact_explicit.utils.config import ConfigError
     from contact_explicit.utils.math import quat_apply
@@ -50,9 +51,8 @@ def main(argv=None) -> int:
         if name not in terms:
             p.error(f"task '{args.task}' has no {kind} term '{name}'; it has: {', '.join(terms)}")
     env.reset()
-    cmd, arms, mjm = env.command_manager.terms[args.command], env.action_manager.terms[args.action], env.sim.mj_model
-    driven = [mjm.joint(env.robot.joint_names[j]).id for j in arms.joint_ids]
-    chains = [chain_joints(mjm, site, driven) for site in env.robot.ee_site_ids]
+    cmd, mjm = env.command_manager.terms[args.command], env.sim.mj_model
+    chains = arm_chains(env, args.action)
     start = mujoco.MjData(mjm)
     start.qpos[:] = env.sim.qpos[0].numpy()
     n = min(args.samples, cmd._bank_pos.shape[0])

@@ -17,7 +17,7 @@ import sys
 from pathlib import Path
 
 #: Scalars kept by default (substrings of tensorboard tags).
-DEFAULT_TAGS = ("Train/mean_reward", "Train/mean_episode_length", "Policy/mean_noise_std", "Metrics/",
+DEFAULT_TAGS = ("Train/mean_reward", "Train/mean_episode_length", "Policy/mean_std", "Metrics/", "Episode/",
                 "Episode_Reward/", "Episode_Termination/", "Curriculum/", "Perf/total_fps")
 
 

@@ -14,11 +14,20 @@ import torch
 from contact_explicit.mdp import manipulation as mterms
 from contact_explicit.rl.runner import make_env
 from contact_explicit.sim import SceneCfg, build_scene
-from contact_explicit.sim.kinematics import chain_joints, site_ik
+from contact_explicit.sim.kinematics import site_ik
 from contact_explicit.sim.objects import ObjectCfg, TableCfg, contact_locations
 from contact_explicit.utils.config import ConfigError
-from contact_explicit.utils.math import quat_angle_error, quat_apply, quat_from_euler_xyz, quat_mul, yaw_from_quat
+from contact_explicit.utils.math import (
+    quat_angle_error,
+    quat_apply,
+    quat_from_euler_xyz,
+    quat_mul,
+    yaw_from_quat,
+)
 from tests.conftest import small_task, train_and_play
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+from scripted_lift import ScriptedHands, arm_chains  # noqa: E402
 
 SHAPES = [("cuboid", [0.2, 0.2, 0.23]), ("cylinder", [0.06, 0.2]), ("sphere", [0.07])]
 
@@ -265,52 +274,13 @@ def test_hands_reach_the_repose_contacts_and_the_robot_clears_the_table(bimanual
                 if {c.geom1, c.geom2} & {table} and mjm.geom_bodyid[g] in robot_bodies}
     assert not touching, f"robot geoms touch the table at the default pose: {touching}"
     contacts = obj.default_pos + quat_apply(obj.default_quat.expand(2, 4), cmd.local_contacts[0])  # repose, (2, 3)
-    arms = _arm_joints(env)
+    arms = arm_chains(env)
     names = [[mjm.joint(j).name for j in joints] for joints in arms]
     assert [len(n) for n in names] == [7, 7] and all(n.startswith("left_") for n in names[0]), names
     assert all(n.startswith("right_") for n in names[1]), names  # the waist is PD-held, not in the chain
     for e, joints in enumerate(arms):
         err = site_ik(mjm, data, env.robot.ee_site_ids[e], joints, contacts[e].numpy().astype(np.float64))
         assert err < 0.01, f"hand {e} stays {err:.3f} m from its contact point {contacts[e].tolist()}"
-
-
-def _arm_joints(env) -> list[list[int]]:
-    """Per hand, the MuJoCo joint ids of the arm the policy drives (its chain within the action term)."""
-    mjm, arms = env.sim.mj_model, env.action_manager.terms["arms"]
-    driven = [mjm.joint(env.robot.joint_names[j]).id for j in arms.joint_ids]
-    return [chain_joints(mjm, site, driven) for site in env.robot.ee_site_ids]
-
-
-class ScriptedHands:
-    """Drives both hands of a 1-env bimanual task through the policy's own action interface: hand
-    targets by IK (plain MuJoCo), gravity compensated because the soft arm PD (kp ~ 14 N m/rad)
-    sags by tau_gravity / kp."""
-
-    def __init__(self, task_name: str):
-        torch.manual_seed(0)  # object friction is drawn at start-up
-        self.env = make_env(small_task(task_name, 1), device="cpu", verbose=False)
-        self.env.reset()
-        env = self.env
-        self.mjm, self.arms = env.sim.mj_model, env.action_manager.terms["arms"]
-        self.obj = env.objects["object"]
-        self.data = mujoco.MjData(self.mjm)
-        self.data.qpos[:] = env.sim.qpos[0].numpy()
-        self.rest = self.obj.default_pos.numpy().astype(np.float64)
-        self._chains = _arm_joints(env)
-        self._driven = [self.mjm.joint(env.robot.joint_names[j]).id for j in self.arms.joint_ids]
-
-    def move(self, hand_offsets: list[list[float]], steps: int) -> None:
-        """Hold each hand's target (offset from the object's rest centre, world frame) for ``steps``."""
-        mjm, data, arms = self.mjm, self.data, self.arms
-        for site, joints, offset in zip(self.env.robot.ee_site_ids, self._chains, hand_offsets):
-            site_ik(mjm, data, site, joints, self.rest + offset)
-        data.qvel[:] = 0.0
-        mujoco.mj_forward(mjm, data)
-        kp = mjm.actuator_gainprm[arms.actuator_ids, 0]
-        q = data.qpos[mjm.jnt_qposadr[self._driven]] + data.qfrc_bias[mjm.jnt_dofadr[self._driven]] / kp
-        action = torch.tensor((q - arms.offset.numpy()) / arms.params.scale, dtype=torch.float32)[None]
-        for _ in range(steps):
-            self.env.step(action)
 
 
 def test_scripted_squeeze_lifts_and_holds_the_box():
@@ -350,3 +320,14 @@ def test_reach_survey_reports_shares_and_rejects_unknown_terms(capsys):
     with pytest.raises(SystemExit):
         bimanual_reach.main(["--samples", "1", "--action", "legs"])
     assert "has no action term 'legs'; it has: arms" in capsys.readouterr().err
+
+
+def test_scripted_lift_report(capsys):
+    import scripted_lift
+
+    assert scripted_lift.main(["--lift", "0.15"]) == 0
+    out = capsys.readouterr().out
+    # Box at rest, target 0.15 m straight up in the rest orientation: 2 * (0.05 / (0.05 + 0.15) + 0.1 / 0.1).
+    assert "pose reward per step with the box at rest 2.500" in out
+    lift_row = next(line.split() for line in out.splitlines() if line.startswith("lift "))
+    assert float(lift_row[1]) > 0.025 and lift_row[-2:] == ["[True,", "True]"]

@@ -1,0 +1,115 @@
+"""A scripted squeeze-and-lift of the bimanual box through the policy's own action interface:
+hand targets by IK (plain MuJoCo) turned into the arm action, per phase the box's lift, tilt and
+pose error to a target straight above it, and the task's pose reward per step against a box left
+at rest. It shows what a first, clumsy lift is worth to the policy.
+
+    python benchmarks/scripted_lift.py                    # target 15 cm up, rest orientation
+    python benchmarks/scripted_lift.py --lift 0.10 --squeeze 0.02
+
+``ScriptedHands`` and ``arm_chains`` also serve the tests (tests/test_bimanual.py) and the reach
+survey (benchmarks/bimanual_reach.py).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import torch
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from contact_explicit.sim.kinematics import chain_joints, site_ik  # noqa: E402
+
+
+def arm_chains(env, action: str = "arms") -> list[list[int]]:
+    """Per end-effector, the MuJoCo joint ids (root first) that action term ``action`` drives
+    and that move the end-effector's site."""
+    mjm, term = env.sim.mj_model, env.action_manager.terms[action]
+    driven = [mjm.joint(env.robot.joint_names[j]).id for j in term.joint_ids]
+    return [chain_joints(mjm, site, driven) for site in env.robot.ee_site_ids]
+
+
+class ScriptedHands:
+    """Drives both hands of a 1-env bimanual task through its ``arms`` action: hand targets by IK
+    (plain MuJoCo), gravity-compensated because the soft arm PD (kp ~ 14 N m/rad) sags by
+    tau_gravity / kp."""
+
+    def __init__(self, task_name: str, overrides: tuple[str, ...] = ()):
+        from contact_explicit.rl.runner import make_env
+        from contact_explicit.tasks import load_task
+
+        torch.manual_seed(0)  # object friction is drawn at start-up
+        task = load_task(task_name, ["env.num_envs=1", *overrides])
+        self.env = env = make_env(task, device="cpu", verbose=False)
+        env.reset()
+        self.mjm, self.arms = env.sim.mj_model, env.action_manager.terms["arms"]
+        self.obj = env.objects["object"]
+        self.data = mujoco.MjData(self.mjm)
+        self.data.qpos[:] = env.sim.qpos[0].numpy()
+        self.rest = self.obj.default_pos.numpy().astype(np.float64)
+        self._chains = arm_chains(env)
+        self._driven = [self.mjm.joint(env.robot.joint_names[j]).id for j in self.arms.joint_ids]
+
+    def move(self, hand_offsets: list[list[float]], steps: int, each_step=None) -> None:
+        """Hold each hand's target (offset from the object's rest centre, world frame) for
+        ``steps`` env steps, calling ``each_step()`` after every step."""
+        mjm, data, arms = self.mjm, self.data, self.arms
+        for site, joints, offset in zip(self.env.robot.ee_site_ids, self._chains, hand_offsets):
+            site_ik(mjm, data, site, joints, self.rest + offset)
+        data.qvel[:] = 0.0
+        mujoco.mj_forward(mjm, data)
+        kp = mjm.actuator_gainprm[arms.actuator_ids, 0]
+        q = data.qpos[mjm.jnt_qposadr[self._driven]] + data.qfrc_bias[mjm.jnt_dofadr[self._driven]] / kp
+        action = torch.tensor((q - arms.offset.numpy()) / arms.params.scale, dtype=torch.float32)[None]
+        for _ in range(steps):
+            self.env.step(action)
+            if each_step is not None:
+                each_step()
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--task", default="Humanoid-Bimanual-Repose")
+    p.add_argument("--lift", type=float, default=0.15, help="hand lift and target height above rest (m)")
+    p.add_argument("--squeeze", type=float, default=0.04, help="hand targets this far inside the faces (m)")
+    p.add_argument("overrides", nargs="*", help="config overrides key.path=value")
+    args = p.parse_args(argv)
+
+    from contact_explicit.mdp.manipulation import object_pose_tracking, object_tilt
+
+    hands = ScriptedHands(args.task, tuple(args.overrides))
+    env = hands.env
+    cmd = env.command_manager.get("object_pose")
+    pose_cfg = env.reward_manager.cfgs["object_pose"]
+    target = torch.tensor(hands.rest, dtype=torch.float32) + torch.tensor([0.0, 0.0, args.lift])
+    half = 0.5 * float(env.objects["object"].cfg.size[1])
+
+    def pin_target():  # the command would draw its own targets; keep this one
+        cmd.target_pos[:] = target
+        cmd.target_quat[:] = cmd.object.default_quat
+
+    def pose_reward() -> float:
+        return float(object_pose_tracking(env, **pose_cfg.params)[0]) * pose_cfg.weight
+
+    pin_target()
+    at_rest = pose_reward()
+    print(f"{args.task}: target {args.lift:.2f} m above the box's rest pose, rest orientation; "
+          f"pose reward per step with the box at rest {at_rest:.3f} (weight included)")
+    print(f"{'phase':10s} {'lift (m)':>9s} {'tilt (rad)':>10s} {'pos err (m)':>11s} {'rot err (rad)':>13s} "
+          f"{'pose reward':>11s} {'hands on box':>12s}")
+    sq = args.squeeze
+    for phase, dy, dz, steps in (("approach", 0.05, 0.0, 50), ("squeeze", -sq, 0.0, 50), ("lift", -sq, args.lift, 100),
+                                 ("hold", -sq, args.lift, 100)):
+        hands.move([[0.0, half + dy, dz], [0.0, -(half + dy), dz]], steps, each_step=pin_target)
+        lift = float(hands.obj.pos_w[0, 2]) - hands.rest[2]
+        print(f"{phase:10s} {lift:9.3f} {float(object_tilt(hands.obj.quat_w)[0]):10.3f} {float(cmd.pos_error[0]):11.3f} "
+              f"{float(cmd.rot_error[0]):13.3f} {pose_reward():11.3f} {str(env.robot.ee_contact[0].tolist()):>12s}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
