@@ -82,18 +82,20 @@ def test_episode_statistics_are_logged_each_window(velocity_env):
     assert "Metrics/base_velocity/error_vel_xy" in logs
 
 
-def test_episode_log_means_finished_episodes_and_skips_empty_windows():
+def test_episode_log_means_finished_episodes_and_marks_empty_windows():
     from contact_explicit.envs.manager_based_rl_env import EpisodeLog
 
     log = EpisodeLog("cpu")
     values = {"a": torch.tensor([1.0, 2.0, 3.0, 4.0]), "b": torch.tensor([10.0, 0.0, 30.0, 0.0])}
+    assert log.flush() == {}                                    # nothing added yet
     log.add(values, torch.zeros(4, dtype=torch.bool))
-    assert log.flush() == {}                                    # no episode ended: no measurement, not 0
+    out = log.flush()
+    assert out["a"].isnan() and out["b"].isnan()                # no episode ended: no measurement, not 0
     log.add(values, torch.tensor([True, False, True, False]))
     log.add(values, torch.tensor([False, False, False, True]))
     out = log.flush()
     assert out["a"].item() == pytest.approx(8 / 3) and out["b"].item() == pytest.approx(40 / 3)
-    assert log.flush() == {}                                    # the window starts afresh
+    assert log.flush()["a"].isnan()                             # the window starts afresh
 
 
 def test_missing_policy_group_and_bad_sizes():

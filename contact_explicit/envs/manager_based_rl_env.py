@@ -56,12 +56,12 @@ class EpisodeLog:
         self.count += done_f.sum()
 
     def flush(self) -> dict[str, torch.Tensor]:
-        """Means over the episodes finished since the last flush; nothing when none finished (a
-        window without episodes is no measurement, not a zero). Reading the count is one host
-        sync per log window; rsl-rl's logger reads every logged value anyway."""
-        if self.keys is None or not bool(self.count > 0):
+        """Means over the episodes finished since the last flush; NaN where none finished (a
+        window without episodes is no measurement, not a zero: tensorboard leaves a gap). Deciding
+        that on the device keeps the step free of host syncs; train.py flushes once per rollout."""
+        if self.keys is None:
             return {}
-        means = self.sums / self.count
+        means = self.sums / self.count   # 0 / 0 = NaN for an empty window
         out = dict(zip(self.keys, means.unbind(0)))
         # Zeroed in place: buffers created under torch.inference_mode (rollouts) must not be
         # replaced by tensors that later in-place updates outside it cannot touch.

@@ -221,6 +221,8 @@ class Evaluator:
         for key, value in (extras.get("log") or {}).items():
             value = torch.as_tensor(value, device=env.device).to(torch.float64).mean()
             weighted = key.startswith(EPISODE_LOG_PREFIXES)
+            if weighted:  # NaN when no episode ended this step; it then weighs nothing
+                value = torch.nan_to_num(value, nan=0.0)
             acc = self._log_sums.get(key)
             if acc is None:
                 acc = self._log_sums[key] = (torch.zeros_like(value), torch.zeros_like(value))
