@@ -148,7 +148,13 @@ class BimanualObjectCommand(ContactGoalBase):
         self.overdue = torch.zeros(N, device=dev)
         self.turns = torch.zeros(N, device=dev)
         """Reorient: number of turns asked so far (hold commands begun), (num_envs,)."""
+        # Reorient constants: rest orientation (inverse), turn steps ahead, the first turn from rest.
+        rest_quat = self.object.default_quat.expand(N, 4)
         self._zero_heading = torch.zeros(N, device=dev)
+        self._rest_quat_inv = quat_conjugate(rest_quat)
+        self._rest_quat_2 = rest_quat.expand(2, N, 4)
+        self._turns_ahead = p.reorient_angle * torch.tensor([[1.0], [2.0]], device=dev)
+        self._first_turn = self._turns_from(self._zero_heading)[0].clone()
         self.target_pos = torch.zeros(N, 3, device=dev)
         """Object target position, world frame, (num_envs, 3)."""
         self.target_quat = torch.zeros(N, 4, device=dev)
@@ -204,19 +210,17 @@ class BimanualObjectCommand(ContactGoalBase):
         idx = torch.randint(self._bank_pos.shape[0], (self.num_envs,), device=self.device)
         return self._bank_pos[idx], self._bank_quat[idx]
 
-    def _reorient_target(self, heading: torch.Tensor, turns: int) -> tuple[torch.Tensor, torch.Tensor]:
-        """The rest pose turned about the vertical by ``heading`` (num_envs,) plus ``turns`` turns."""
-        rest_pos, rest_quat = self._rest()
-        half = 0.5 * (heading + self.params.reorient_angle * turns)
-        zero = torch.zeros_like(half)
-        yaw = torch.stack([torch.cos(half), zero, zero, torch.sin(half)], dim=-1)
-        return rest_pos, quat_mul(rest_quat, yaw)
+    def _turns_from(self, heading: torch.Tensor) -> torch.Tensor:
+        """The rest orientation turned about the vertical by one and by two turns more than
+        ``heading`` (num_envs,), in one pass: (2, num_envs, 4)."""
+        half = 0.5 * (heading + self._turns_ahead)                  # (2, num_envs)
+        zero = self._zero_heading.expand_as(half)
+        return quat_mul(self._rest_quat_2, torch.stack([half.cos(), zero, zero, half.sin()], dim=-1))
 
     @property
     def heading(self) -> torch.Tensor:
         """The object's turn about the vertical from its rest orientation (rad), (num_envs,)."""
-        rest_quat = self.object.default_quat.expand(self.num_envs, 4)
-        return yaw_from_quat(quat_mul(quat_conjugate(rest_quat), self.object.quat_w))
+        return yaw_from_quat(quat_mul(self._rest_quat_inv, self.object.quat_w))
 
     def _set_targets(self, mask: torch.Tensor, pos, quat, next_pos, next_quat) -> None:
         m = mask[:, None]
@@ -231,8 +235,9 @@ class BimanualObjectCommand(ContactGoalBase):
 
     def _plan_turn(self, mask: torch.Tensor) -> None:
         """Reorient: one turn from the object's heading now, and the turn after it, where ``mask`` is set."""
-        heading = self.heading
-        self._set_targets(mask, *self._reorient_target(heading, 1), *self._reorient_target(heading, 2))
+        turned = self._turns_from(self.heading)
+        rest_pos = self.object.default_pos.expand(self.num_envs, 3)
+        self._set_targets(mask, rest_pos, turned[0], rest_pos, turned[1])
 
     # Errors --------------------------------------------------------------------------------
 
@@ -310,10 +315,11 @@ class BimanualObjectCommand(ContactGoalBase):
         self.turns.masked_fill_(env_mask, 0.0)
         # Repose: two targets from the bank. Reorient: the rest pose until the first hold, then one
         # turn from rest (the object is reset to its rest pose with the robot).
-        is_repose = self.task == 0
-        self._set_targets(env_mask & is_repose, *self._repose_target(), *self._repose_target())
-        rest = self._zero_heading
-        self._set_targets(env_mask & ~is_repose, *self._reorient_target(rest, 0), *self._reorient_target(rest, 1))
+        rest_pos, rest_quat = self._rest()
+        (pos, quat), (next_pos, next_quat) = self._repose_target(), self._repose_target()
+        r = (self.task == 0)[:, None]
+        self._set_targets(env_mask, torch.where(r, pos, rest_pos), torch.where(r, quat, rest_quat),
+                          torch.where(r, next_pos, rest_pos), torch.where(r, next_quat, self._first_turn))
         self._draw_duration(env_mask, self.params.command_duration)
 
     def refresh(self) -> None:
