@@ -1,9 +1,15 @@
-"""Which repose targets the arms can reach: for sampled target poses of the object, IK from the
-default pose (plain MuJoCo) for each hand to its contact point on the object at that pose; prints
-the share of targets whose worse hand ends within 1 cm and 3 cm, and the median of that error.
-A target outside the arms' workspace costs pose error whatever the policy does.
+"""What the repose targets of a bimanual task demand, on its own target bank (full ranges, no
+curriculum):
+
+1. which targets the arms can reach: for sampled target poses of the object, IK from the default
+   pose (plain MuJoCo) for each hand to its contact location on the object at that pose; the
+   share of targets whose worse hand ends within 1 cm and 3 cm, and the median of that error (a
+   target outside the arms' workspace costs pose error whatever the policy does);
+2. the floor to beat: the mean position and rotation error of a box left at rest, over the
+   whole bank.
 
     python benchmarks/bimanual_reach.py                       # training ranges
+    python benchmarks/bimanual_reach.py --eval_ranges         # the paper's evaluation ranges
     python benchmarks/bimanual_reach.py --samples 100 env.commands.object_pose.params.pos_range.z=[0.05,0.4]
 """
 
@@ -17,6 +23,12 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+#: The paper's evaluation ranges (benchmarks/bimanual_evals.sh uses the same).
+EVAL_RANGES = ["env.commands.object_pose.params.pos_range.x=[0.0,0.2]",
+               "env.commands.object_pose.params.pos_range.y=[-0.3,0.3]",
+               "env.commands.object_pose.params.pos_range.z=[0.05,0.4]",
+               *(f"env.commands.object_pose.params.rot_range.{a}=[-1.2,1.2]" for a in ("roll", "pitch", "yaw"))]
+
 
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -25,6 +37,7 @@ def main(argv=None) -> int:
     p.add_argument("--action", default="arms", help="the action term whose joints move the hands")
     p.add_argument("--samples", type=int, default=200, help="target poses (from the command's target bank)")
     p.add_argument("--seed", type=int, default=0, help="seed of the target bank")
+    p.add_argument("--eval_ranges", action="store_true", help="the paper's evaluation ranges")
     p.add_argument("overrides", nargs="*", help="config overrides key.path=value")
     args = p.parse_args(argv)
 
@@ -36,11 +49,11 @@ def main(argv=None) -> int:
     from contact_explicit.sim.kinematics import site_ik
     from contact_explicit.tasks import load_task
     from contact_explicit.utils.config import ConfigError
-    from contact_explicit.utils.math import quat_apply
+    from contact_explicit.utils.math import quat_angle_error, quat_apply
 
     torch.manual_seed(args.seed)
     try:
-        task = load_task(args.task, [*args.overrides, "env.num_envs=1"])
+        task = load_task(args.task, [*(EVAL_RANGES if args.eval_ranges else []), *args.overrides, "env.num_envs=1"])
         task.env.curriculum = {}   # the task's full ranges, not a training curriculum's start
         env = make_env(task, device="cpu", verbose=False)
     except ConfigError as err:
@@ -65,8 +78,15 @@ def main(argv=None) -> int:
             data.qpos[:] = start.qpos
             errors.append(site_ik(mjm, data, site, joints, points[e].numpy(), iters=200))
         worst[k] = max(errors)
-    print(f"{args.task}, {n} repose targets: both contact points within 1 cm {np.mean(worst < 0.01):.0%}, "
-          f"within 3 cm {np.mean(worst < 0.03):.0%}; median error of the worse hand {np.median(worst):.3f} m")
+    ranges = "evaluation" if args.eval_ranges else "training"
+    print(f"{args.task}, {n} repose targets ({ranges} ranges): both contact points within 1 cm "
+          f"{np.mean(worst < 0.01):.0%}, within 3 cm {np.mean(worst < 0.03):.0%}; "
+          f"median error of the worse hand {np.median(worst):.3f} m")
+    bank = cmd._bank_pos.shape[0]
+    rest_pos = (cmd._bank_pos - cmd.object.default_pos).norm(dim=1).mean()
+    rest_rot = quat_angle_error(cmd._bank_quat, cmd.object.default_quat.expand(bank, 4)).mean()
+    print(f"box left at rest, all {bank} targets of the bank: position error {rest_pos:.3f} m, "
+          f"rotation error {rest_rot:.3f} rad")
     return 0
 
 

@@ -316,7 +316,12 @@ def test_reach_survey_reports_shares_and_rejects_unknown_terms(capsys):
     import bimanual_reach
 
     assert bimanual_reach.main(["--samples", "2"]) == 0
-    assert "2 repose targets: both contact points within 1 cm" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "2 repose targets (training ranges): both contact points within 1 cm" in out
+    # The rest floor over the whole bank, whose training ranges give about 0.185 m and 0.573 rad.
+    rest = next(line for line in out.splitlines() if line.startswith("box left at rest"))
+    pos, rot = float(rest.split("position error ")[1].split(" m")[0]), float(rest.split("rotation error ")[1].split(" rad")[0])
+    assert 0.17 < pos < 0.20 and 0.54 < rot < 0.61, rest
     with pytest.raises(SystemExit):
         bimanual_reach.main(["--samples", "1", "--action", "legs"])
     assert "has no action term 'legs'; it has: arms" in capsys.readouterr().err
