@@ -336,3 +336,25 @@ def test_scripted_lift_report(capsys):
     assert "pose reward per step with the box at rest 2.500" in out
     lift_row = next(line.split() for line in out.splitlines() if line.startswith("lift "))
     assert float(lift_row[1]) > 0.025 and lift_row[-2:] == ["[True,", "True]"]
+
+
+def test_checkpoint_keeps_the_curriculum_scale(tmp_path):
+    # A resumed run continues the curriculum where it was, not from its start.
+    from contact_explicit.rl.runner import Runner
+
+    def env_and_runner():
+        task = small_task("Humanoid-Bimanual", 2)
+        env = make_env(task, device="cpu", verbose=False)
+        return env, Runner(env, task.agent, task.name, log_dir=None, device="cpu")
+
+    env, runner = env_and_runner()
+    env.command_manager.get("object_pose").set_range_scale(0.4)
+    env.common_step_counter = 480
+    runner.save(str(tmp_path / "model.pt"))
+    env2, runner2 = env_and_runner()
+    cmd2 = env2.command_manager.get("object_pose")
+    assert cmd2.range_scale == 0.0                          # a fresh run starts the curriculum at 0
+    runner2.load(str(tmp_path / "model.pt"))
+    assert cmd2.range_scale == pytest.approx(0.4) and env2.common_step_counter == 480
+    d, _ = _bank_offsets(cmd2)
+    assert d[:, 1].abs().max() <= 0.4 * 0.15 + 1e-6 and d[:, 1].abs().max() > 0.05

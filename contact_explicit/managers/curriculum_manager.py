@@ -31,3 +31,21 @@ class CurriculumManager(ManagerBase):
 
     def log(self) -> dict[str, float | torch.Tensor]:
         return {f"Curriculum/{name}": v for name, v in self.state.items()}
+
+    def state_dict(self) -> dict:
+        """What a resumed run needs to continue the curricula: the env-step counter (step-based
+        schedules read it) and each class term's ``state_dict()``."""
+        terms = {name: term.state_dict() for name, term in self.terms.items() if hasattr(term, "state_dict")}
+        return {"common_step_counter": int(self.env.common_step_counter), "terms": terms}
+
+    def load_state_dict(self, state: dict) -> list[str]:
+        """Restore :meth:`state_dict`; returns the saved terms this env does not have (they are skipped)."""
+        self.env.common_step_counter = int(state.get("common_step_counter", 0))
+        skipped = []
+        for name, term_state in state.get("terms", {}).items():
+            term = self.terms.get(name)
+            if term is None or not hasattr(term, "load_state_dict"):
+                skipped.append(name)
+                continue
+            term.load_state_dict(term_state)
+        return skipped

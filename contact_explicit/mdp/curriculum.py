@@ -30,8 +30,9 @@ class PoseRangeCurriculum(ManagerTerm):
     (at 0: every target is a short lift of the box as it stands) and moves the scale by ``step``
     every ``interval`` env steps: up when the repose episodes that ended meanwhile reached at
     least ``promote_goals`` pose goals on average, down when they reached fewer than
-    ``demote_goals``. Reading those two sums is the term's one host sync per interval. Play and
-    evaluation drop curricula (``play.py``), so they see the task's full ranges.
+    ``demote_goals``. Reading those two sums is the term's one host sync per interval. The scale
+    is saved in checkpoints and restored on resume. Play and evaluation drop curricula
+    (``play.py``), so they see the task's full ranges.
     """
 
     @dataclass
@@ -63,6 +64,14 @@ class PoseRangeCurriculum(ManagerTerm):
         self._goals = torch.zeros((), device=self.device)
         self._episodes = torch.zeros((), device=self.device)
         self._last_decision = env.common_step_counter
+
+    def state_dict(self) -> dict:
+        return {"range_scale": self.command.range_scale}
+
+    def load_state_dict(self, state: dict) -> None:
+        """Continue at the saved scale (checkpoints keep it, so a resumed run does not start over)."""
+        self.command.set_range_scale(float(state["range_scale"]))
+        self._last_decision = self.env.common_step_counter
 
     def __call__(self, env: "ManagerBasedRlEnv", env_mask: torch.Tensor) -> float:
         p, cmd = self.params, self.command

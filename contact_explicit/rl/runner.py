@@ -134,7 +134,8 @@ class Runner(OnPolicyRunner):
     # Checkpoints ---------------------------------------------------------------------------
 
     def save(self, path: str, infos: dict | None = None) -> None:
-        infos = {**(infos or {}), "task": self.task_name, **checkpoint_signature(self.env)}
+        infos = {**(infos or {}), "task": self.task_name, **checkpoint_signature(self.env),
+                 "curriculum": self.env.curriculum_manager.state_dict()}
         if self.task_dict is not None:
             infos["task_cfg"] = self.task_dict
         tmp = f"{path}.tmp{os.getpid()}"
@@ -147,7 +148,13 @@ class Runner(OnPolicyRunner):
             # A slim checkpoint has the networks but no optimizer state: Adam starts afresh.
             load_cfg = {"actor": True, "critic": True, "optimizer": False, "iteration": True}
             print(f"note: '{path}' is a slim checkpoint (no optimizer state); the optimizer starts afresh")
-        return super().load(path, load_cfg, strict, map_location=map_location or self.device)
+        loaded = super().load(path, load_cfg, strict, map_location=map_location or self.device)
+        # Curricula continue where they were (play and evaluation have none: nothing to restore).
+        if "curriculum" in infos and self.env.curriculum_manager.terms:
+            skipped = self.env.curriculum_manager.load_state_dict(infos["curriculum"])
+            if skipped:
+                print(f"note: '{path}' has curriculum state for {', '.join(skipped)}, which this task lacks")
+        return loaded
 
 
 def save_slim_checkpoint(src: str | os.PathLike, dst: str | os.PathLike) -> Path:
