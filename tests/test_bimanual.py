@@ -358,3 +358,13 @@ def test_checkpoint_keeps_the_curriculum_scale(tmp_path):
     assert cmd2.range_scale == pytest.approx(0.4) and env2.common_step_counter == 480
     d, _ = _bank_offsets(cmd2)
     assert d[:, 1].abs().max() <= 0.4 * 0.15 + 1e-6 and d[:, 1].abs().max() > 0.05
+
+
+def test_range_curriculum_rejects_bad_settings():
+    with pytest.raises(ConfigError, match="command 'base_velocity' has no repose ranges to scale"):
+        make_env(small_task("Quadruped-Velocity", 2, overrides=(
+            "env.curriculum={ranges: {func: PoseRangeCurriculum, params: {command_name: base_velocity}}}",)),
+            device="cpu", verbose=False)
+    with pytest.raises(ConfigError, match="demote_goals <= promote_goals"):
+        make_env(small_task("Humanoid-Bimanual", 2, overrides=(
+            "env.curriculum.repose_ranges.params.demote_goals=5.0",)), device="cpu", verbose=False)
