@@ -208,7 +208,10 @@ def test_one_hot_baseline_sees_task_and_size_not_contacts():
 
 def test_bimanual_trains_and_plays(tmp_path, capsys):
     metrics = train_and_play(tmp_path, "Humanoid-Bimanual-Repose", num_envs=2, play_steps=40)
-    assert "curricula off for evaluation: repose_ranges" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    progress = next(line for line in out.splitlines() if line.startswith("[Humanoid-Bimanual-Repose] it 1/1"))
+    assert "  repose_ranges 0.00  " in progress                 # the curriculum's scale, while training
+    assert "curricula off for evaluation: repose_ranges" in out
     assert 0.0 <= metrics["hamming_distance"] <= 1.0
     assert metrics["object_pos_error"] > 0.0 and 0.0 <= metrics["object_rot_error"] <= math.pi
 

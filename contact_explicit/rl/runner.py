@@ -124,10 +124,13 @@ class Runner(OnPolicyRunner):
             length = statistics.mean(logger.lenbuffer) if len(logger.lenbuffer) else float("nan")
             done = it + 1 - kw["start_it"]
             eta = (time.time() - start) / done * (total - kw["start_it"] - done)
+            # Curricula report host numbers (python floats): showing them costs no sync.
+            curricula = "".join(f"  {name} {value:.2f}" for name, value in self.env.curriculum_manager.state.items()
+                                if isinstance(value, float))
             print(f"[{self.task_name}] it {it + 1}/{total}  {fps / 1e3:.0f}k steps/s "
                   f"(collect {kw['collect_time']:.2f} s, learn {kw['learn_time']:.2f} s)  reward {rew:.2f}  "
-                  f"ep len {length:.0f}  ent coef {kw['loss_dict'].get('entropy_coef', float('nan')):.4f}  "
-                  f"eta {eta / 60:.1f} min", flush=True)
+                  f"ep len {length:.0f}  ent coef {kw['loss_dict'].get('entropy_coef', float('nan')):.4f}"
+                  f"{curricula}  eta {eta / 60:.1f} min", flush=True)
 
         logger.log = concise_log
 
