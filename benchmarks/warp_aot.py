@@ -1,0 +1,88 @@
+"""Compile the warp kernels of tasks' simulations ahead of time for the GPU machine, here on the
+CPU-only machine: a fresh GPU machine otherwise spends about 150 s compiling them before the
+first training iteration, out of a 30-minute device budget.
+
+Builds each task's env on the CPU with a few worlds and steps it, so that every kernel factory
+of mujoco-warp has run, then compiles every warp module for ``sm_<arch>`` (as cubin and as PTX:
+the GPU's warp takes the cubin or, with an older driver, the PTX) into a fresh kernel cache and
+packs the CUDA artifacts with their metadata as one .tar.xz. On the GPU machine
+``source benchmarks/gpu_kernels.sh`` unpacks it into warp's kernel cache; a module whose hash
+differs there (other code, other options) is simply compiled as before.
+
+    python benchmarks/warp_aot.py --task Humanoid-Bimanual --task Quadruped-MultiGait
+    # writes .gpu-kernels/kernels.tar.xz (git-ignored); carry ".gpu-kernels" with ".gpu-b"
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import tarfile
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+#: Files of a compiled CUDA module that warp's cache lookup needs (sources and CPU objects stay behind).
+CUDA_SUFFIXES = (".cubin", ".ptx", ".meta")
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--task", action="append", required=True, help="task whose kernels to compile (repeatable)")
+    p.add_argument("--arch", type=int, default=90, help="CUDA architecture of the GPU machine (H100 and H200: 90)")
+    p.add_argument("--out", default=str(ROOT / ".gpu-kernels" / "kernels.tar.xz"))
+    p.add_argument("--steps", type=int, default=3, help="env steps per task (with a reset before)")
+    args = p.parse_args(argv)
+
+    cache = tempfile.mkdtemp(prefix="warp_aot_")
+    os.environ["WARP_CACHE_PATH"] = cache     # before warp initialises: a cache holding only these kernels
+    import torch
+    import warp as wp
+    from warp._src.context import user_modules
+
+    from contact_explicit.rl.runner import make_env
+    from contact_explicit.tasks import load_task
+    from contact_explicit.utils.config import ConfigError
+
+    for name in args.task:
+        try:
+            env = make_env(load_task(name, ["env.num_envs=2"]), device="cpu", verbose=False)
+        except ConfigError as err:
+            print(f"error: {err}", file=sys.stderr)
+            return 2
+        env.reset()
+        for _ in range(args.steps):
+            env.step(torch.zeros(env.num_envs, env.num_actions))
+        print(f"{name}: {sum(1 for m in user_modules.values() if m.execs)} warp modules loaded so far")
+
+    t0, compiled, failed = time.time(), 0, []
+    for module in list(user_modules.values()):
+        if not module.kernels:
+            continue
+        try:
+            for use_ptx in (False, True):
+                wp.compile_aot_module(module, arch=args.arch, use_ptx=use_ptx)
+            compiled += 1
+        except Exception as err:  # a module that cannot compile here will compile on the GPU as before
+            failed.append(f"{module.name} ({type(err).__name__})")
+    cache_dir = Path(wp.config.kernel_cache_dir)
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_suffix(out.suffix + ".tmp")
+    files = sorted(f for f in cache_dir.rglob("*") if f.is_file() and f.name.endswith(CUDA_SUFFIXES))
+    with tarfile.open(tmp, "w:xz") as tar:
+        for f in files:
+            tar.add(f, arcname=str(f.relative_to(cache_dir)))
+    os.replace(tmp, out)
+    print(f"compiled {compiled} modules for sm_{args.arch} in {time.time() - t0:.0f} s"
+          f"{'; not compiled: ' + ', '.join(failed) if failed else ''}")
+    print(f"wrote {out}: {len(files)} files, {out.stat().st_size / 1e6:.1f} MB (warp {wp.config.version})")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
