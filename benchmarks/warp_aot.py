@@ -4,8 +4,8 @@ first training iteration, out of a 30-minute device budget.
 
 Builds each task's env on the CPU with a few worlds and steps it, so that every kernel factory
 of mujoco-warp has run, then compiles every warp module for ``sm_<arch>`` (as cubin and as PTX:
-the GPU's warp takes the cubin or, with an older driver, the PTX) into a fresh kernel cache and
-packs the CUDA artifacts with their metadata as one .tar.xz. On the GPU machine
+the GPU's warp takes the cubin or, with an older driver, the PTX) and packs those artifacts with
+their metadata as one .tar.xz laid out as warp's kernel cache is. On the GPU machine
 ``source benchmarks/gpu_kernels.sh`` unpacks it into warp's kernel cache; a module whose hash
 differs there (other code, other options) is simply compiled as before.
 
@@ -36,10 +36,9 @@ def main(argv=None) -> int:
     p.add_argument("--arch", type=int, default=90, help="CUDA architecture of the GPU machine (H100 and H200: 90)")
     p.add_argument("--out", default=str(ROOT / ".gpu-kernels" / "kernels.tar.xz"))
     p.add_argument("--steps", type=int, default=3, help="env steps per task (with a reset before)")
+    p.add_argument("--max_modules", type=int, default=None, help="compile at most this many modules (a quick check)")
     args = p.parse_args(argv)
 
-    cache = tempfile.mkdtemp(prefix="warp_aot_")
-    os.environ["WARP_CACHE_PATH"] = cache     # before warp initialises: a cache holding only these kernels
     import torch
     import warp as wp
     from warp._src.context import user_modules
@@ -59,24 +58,26 @@ def main(argv=None) -> int:
             env.step(torch.zeros(env.num_envs, env.num_actions))
         print(f"{name}: {sum(1 for m in user_modules.values() if m.execs)} warp modules loaded so far")
 
+    # One folder per module named as warp's cache names it, holding only the CUDA artifacts.
+    staging = Path(tempfile.mkdtemp(prefix="warp_aot_"))
     t0, compiled, failed = time.time(), 0, []
-    for module in list(user_modules.values()):
-        if not module.kernels:
-            continue
+    modules = [m for m in user_modules.values() if m.kernels]
+    modules.sort(key=lambda m: not m.execs)   # the ones the tasks loaded first
+    for module in modules[:args.max_modules]:
         try:
+            folder = staging / module.get_module_identifier()
             for use_ptx in (False, True):
-                wp.compile_aot_module(module, arch=args.arch, use_ptx=use_ptx)
+                wp.compile_aot_module(module, arch=args.arch, use_ptx=use_ptx, module_dir=folder)
             compiled += 1
         except Exception as err:  # a module that cannot compile here will compile on the GPU as before
             failed.append(f"{module.name} ({type(err).__name__})")
-    cache_dir = Path(wp.config.kernel_cache_dir)
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = out.with_suffix(out.suffix + ".tmp")
-    files = sorted(f for f in cache_dir.rglob("*") if f.is_file() and f.name.endswith(CUDA_SUFFIXES))
+    files = sorted(f for f in staging.rglob("*") if f.is_file() and f.name.endswith(CUDA_SUFFIXES))
     with tarfile.open(tmp, "w:xz") as tar:
         for f in files:
-            tar.add(f, arcname=str(f.relative_to(cache_dir)))
+            tar.add(f, arcname=str(f.relative_to(staging)))
     os.replace(tmp, out)
     print(f"compiled {compiled} modules for sm_{args.arch} in {time.time() - t0:.0f} s"
           f"{'; not compiled: ' + ', '.join(failed) if failed else ''}")

@@ -98,3 +98,23 @@ def test_velocity_grid_on_the_committed_checkpoint(tmp_path):
     cells = json.loads(out.read_text())["grid"]
     assert set(cells) == {"+0.00,+0.00", "+0.50,+0.00"}
     assert all(0.0 <= e < 0.2 for e in cells.values())  # trained policy: well under the 0.5 m/s of standing still
+
+
+def test_warp_kernels_compile_ahead_of_time_for_the_gpu(tmp_path):
+    # One module is enough to check the packing: each compiled module brings its cubin, its PTX
+    # and its metadata, under the module's cache folder, as warp's cache lookup expects.
+    import subprocess
+    import tarfile
+
+    out = tmp_path / "kernels.tar.xz"
+    root = Path(__file__).resolve().parents[1]
+    run = subprocess.run([sys.executable, str(root / "benchmarks" / "warp_aot.py"), "--task", "Quadruped-Velocity",
+                          "--max_modules", "1", "--steps", "1", "--out", str(out)], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr[-2000:]
+    assert "compiled 1 modules for sm_90" in run.stdout
+    names = tarfile.open(out).getnames()
+    folders = {n.split("/")[0] for n in names}
+    assert len(folders) == 1
+    (folder,) = folders
+    assert {f"{folder}/{folder}.sm90.cubin", f"{folder}/{folder}.sm90.ptx"} <= set(names)
+    assert any(n.endswith(".meta") for n in names)
