@@ -76,6 +76,7 @@ def main(argv=None) -> int:
     p.add_argument("--task", default="Humanoid-Bimanual-Repose")
     p.add_argument("--lift", type=float, default=0.15, help="hand lift and target height above rest (m)")
     p.add_argument("--squeeze", type=float, default=0.04, help="hand targets this far inside the faces (m)")
+    p.add_argument("--grip_height", type=float, default=0.0, help="hand targets this far above the box's centre (m)")
     p.add_argument("overrides", nargs="*", help="config overrides key.path=value")
     args = p.parse_args(argv)
 
@@ -104,7 +105,8 @@ def main(argv=None) -> int:
     sq = args.squeeze
     for phase, dy, dz, steps in (("approach", 0.05, 0.0, 50), ("squeeze", -sq, 0.0, 50), ("lift", -sq, args.lift, 100),
                                  ("hold", -sq, args.lift, 100)):
-        hands.move([[0.0, half + dy, dz], [0.0, -(half + dy), dz]], steps, each_step=pin_target)
+        z = dz + args.grip_height
+        hands.move([[0.0, half + dy, z], [0.0, -(half + dy), z]], steps, each_step=pin_target)
         lift = float(hands.obj.pos_w[0, 2]) - hands.rest[2]
         print(f"{phase:10s} {lift:9.3f} {float(object_tilt(hands.obj.quat_w)[0]):10.3f} {float(cmd.pos_error[0]):11.3f} "
               f"{float(cmd.rot_error[0]):13.3f} {pose_reward():11.3f} {str(env.robot.ee_contact[0].tolist()):>12s}")
