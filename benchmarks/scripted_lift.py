@@ -53,13 +53,22 @@ class ScriptedHands:
         self.rest = self.obj.default_pos.numpy().astype(np.float64)
         self._chains = arm_chains(env)
         self._driven = [self.mjm.joint(env.robot.joint_names[j]).id for j in self.arms.joint_ids]
+        mujoco.mj_kinematics(self.mjm, self.data)
+        self.start_quats = []
+        """Each hand site's orientation at the default pose (wxyz)."""
+        for site in env.robot.ee_site_ids:
+            q = np.zeros(4)
+            mujoco.mju_mat2Quat(q, self.data.site_xmat[site])
+            self.start_quats.append(q)
 
-    def move(self, hand_offsets: list[list[float]], steps: int, each_step=None) -> None:
+    def move(self, hand_offsets: list[list[float]], steps: int, each_step=None, keep_orientation: bool = False) -> None:
         """Hold each hand's target (offset from the object's rest centre, world frame) for
-        ``steps`` env steps, calling ``each_step()`` after every step."""
+        ``steps`` env steps, calling ``each_step()`` after every step; with ``keep_orientation``
+        the IK also keeps each hand turned as at the default pose."""
         mjm, data, arms = self.mjm, self.data, self.arms
-        for site, joints, offset in zip(self.env.robot.ee_site_ids, self._chains, hand_offsets):
-            site_ik(mjm, data, site, joints, self.rest + offset)
+        for e, (site, joints, offset) in enumerate(zip(self.env.robot.ee_site_ids, self._chains, hand_offsets)):
+            site_ik(mjm, data, site, joints, self.rest + offset,
+                    target_quat=self.start_quats[e] if keep_orientation else None)
         data.qvel[:] = 0.0
         mujoco.mj_forward(mjm, data)
         kp = mjm.actuator_gainprm[arms.actuator_ids, 0]
@@ -77,6 +86,7 @@ def main(argv=None) -> int:
     p.add_argument("--lift", type=float, default=0.15, help="hand lift and target height above rest (m)")
     p.add_argument("--squeeze", type=float, default=0.04, help="hand targets this far inside the faces (m)")
     p.add_argument("--grip_height", type=float, default=0.0, help="hand targets this far above the box's centre (m)")
+    p.add_argument("--keep_orientation", action="store_true", help="IK also keeps the hands turned as at the start")
     p.add_argument("overrides", nargs="*", help="config overrides key.path=value")
     args = p.parse_args(argv)
 
@@ -106,7 +116,8 @@ def main(argv=None) -> int:
     for phase, dy, dz, steps in (("approach", 0.05, 0.0, 50), ("squeeze", -sq, 0.0, 50), ("lift", -sq, args.lift, 100),
                                  ("hold", -sq, args.lift, 100)):
         z = dz + args.grip_height
-        hands.move([[0.0, half + dy, z], [0.0, -(half + dy), z]], steps, each_step=pin_target)
+        hands.move([[0.0, half + dy, z], [0.0, -(half + dy), z]], steps, each_step=pin_target,
+                   keep_orientation=args.keep_orientation)
         lift = float(hands.obj.pos_w[0, 2]) - hands.rest[2]
         print(f"{phase:10s} {lift:9.3f} {float(object_tilt(hands.obj.quat_w)[0]):10.3f} {float(cmd.pos_error[0]):11.3f} "
               f"{float(cmd.rot_error[0]):13.3f} {pose_reward():11.3f} {str(env.robot.ee_contact[0].tolist()):>12s}")

@@ -301,6 +301,35 @@ def test_scripted_squeeze_lifts_and_holds_the_box():
     assert hands.env.robot.ee_contact[0].all()
 
 
+def test_the_wrists_hold_a_lifted_box_level():
+    # The grip is rigid: the box turns with the hands. Lifting by hand positions alone lets the
+    # hands pitch with the shoulders and the box with them; the same lift with the hands kept
+    # turned as at the start (IK on position and orientation) keeps it near level.
+    tilts = {}
+    for keep in (False, True):
+        hands = ScriptedHands("Humanoid-Bimanual")
+        for dy, dz, steps in ((0.05, 0.0, 50), (-0.02, 0.0, 50), (-0.02, 0.15, 100), (-0.02, 0.15, 50)):
+            hands.move([[0.0, 0.1 + dy, dz], [0.0, -(0.1 + dy), dz]], steps, keep_orientation=keep)
+        lift = float(hands.obj.pos_w[0, 2]) - hands.rest[2]
+        assert lift > 0.04 and hands.env.robot.ee_contact[0].all(), (keep, lift)
+        tilts[keep] = float(mterms.object_tilt(hands.obj.quat_w)[0])
+    assert tilts[False] > 0.6 and tilts[True] < 0.4, tilts
+
+
+def test_site_ik_reaches_a_position_and_an_orientation():
+    hands = ScriptedHands("Humanoid-Bimanual")
+    mjm, data, site = hands.mjm, mujoco.MjData(hands.mjm), hands.env.robot.ee_site_ids[0]
+    data.qpos[:] = hands.data.qpos
+    mujoco.mj_kinematics(mjm, data)
+    target = data.site_xpos[site] + np.array([0.0, 0.0, 0.08])
+    turned = np.zeros(4)
+    mujoco.mju_mulQuat(turned, np.array([np.cos(0.15), 0.0, np.sin(0.15), 0.0]), hands.start_quats[0])  # 0.3 rad about y
+    err = site_ik(mjm, data, site, arm_chains(hands.env)[0], target, target_quat=turned)
+    now = np.zeros(4)
+    mujoco.mju_mat2Quat(now, data.site_xmat[site])
+    assert err < 0.005 and 2 * np.arccos(min(1.0, abs(float(now @ turned)))) < 0.02
+
+
 def test_scripted_twist_turns_the_box_on_the_table():
     # Reorient is physically possible: press the side faces off-centre (the reorient contact
     # points, x = -/+0.05), slide the left hand 12 cm towards the robot and the right hand away,

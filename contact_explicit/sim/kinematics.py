@@ -7,21 +7,39 @@ import mujoco
 import numpy as np
 
 
+def _rotation_error(target_quat: np.ndarray, xmat: np.ndarray) -> np.ndarray:
+    """Rotation vector (world frame, (3,)) that turns the frame ``xmat`` (9,) into ``target_quat``."""
+    current, inverse, delta, vec = np.zeros(4), np.zeros(4), np.zeros(4), np.zeros(3)
+    mujoco.mju_mat2Quat(current, xmat)
+    mujoco.mju_negQuat(inverse, current)
+    mujoco.mju_mulQuat(delta, target_quat, inverse)
+    mujoco.mju_quat2Vel(vec, delta, 1.0)
+    return vec
+
+
 def site_ik(mjm: mujoco.MjModel, data: mujoco.MjData, site: int, joints: list[int], target: np.ndarray,
-            iters: int = 300, damping: float = 1e-4) -> float:
+            iters: int = 300, damping: float = 1e-4, target_quat: np.ndarray | None = None,
+            rot_weight: float = 0.1) -> float:
     """Move ``site`` towards ``target`` (world frame, (3,)) by damped least squares over the hinge
     or slide ``joints`` (MuJoCo joint ids), within their limits, starting from ``data.qpos``,
-    which is left at the solution. Returns the distance (m) left between site and target."""
+    which is left at the solution; with ``target_quat`` (wxyz) also turn the site's frame towards
+    it (rotation error weighted by ``rot_weight`` m/rad against position). Returns the distance
+    (m) left between site and target."""
     qadr, dadr = mjm.jnt_qposadr[joints], mjm.jnt_dofadr[joints]
     lo, hi = mjm.jnt_range[joints].T
     jac = np.zeros((3, mjm.nv))
+    jacr = np.zeros((3, mjm.nv))
     target = np.asarray(target, dtype=np.float64)
+    rows = 3 if target_quat is None else 6
     for _ in range(iters):
         mujoco.mj_kinematics(mjm, data)
         mujoco.mj_comPos(mjm, data)
-        mujoco.mj_jacSite(mjm, data, jac, None, site)
-        j = jac[:, dadr]
-        step = j.T @ np.linalg.solve(j @ j.T + damping * np.eye(3), target - data.site_xpos[site])
+        mujoco.mj_jacSite(mjm, data, jac, jacr, site)
+        j, err = jac[:, dadr], target - data.site_xpos[site]
+        if target_quat is not None:
+            j = np.vstack([j, rot_weight * jacr[:, dadr]])
+            err = np.concatenate([err, rot_weight * _rotation_error(target_quat, data.site_xmat[site])])
+        step = j.T @ np.linalg.solve(j @ j.T + damping * np.eye(rows), err)
         # Half steps: full Gauss-Newton steps overshoot near the joint limits.
         data.qpos[qadr] = np.clip(data.qpos[qadr] + 0.5 * step, lo, hi)
     mujoco.mj_kinematics(mjm, data)
