@@ -8,6 +8,8 @@
 #   bash benchmarks/bimanual_evals.sh Humanoid-Bimanual=checkpoints/Humanoid-Bimanual.pt \
 #        Humanoid-Bimanual-OneHot=checkpoints/Humanoid-Bimanual-OneHot.pt
 set -uo pipefail
+# Precompiled warp kernels, when carried (benchmarks/warp_aot.py).
+source "$(dirname "$0")/gpu_kernels.sh"
 P=env.commands.object_pose.params
 OOD="$P.pos_range.x=[0.0,0.2] $P.pos_range.y=[-0.3,0.3] $P.pos_range.z=[0.05,0.4]"
 OOD="$OOD $P.rot_range.roll=[-1.2,1.2] $P.rot_range.pitch=[-1.2,1.2] $P.rot_range.yaw=[-1.2,1.2]"

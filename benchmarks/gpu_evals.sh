@@ -9,6 +9,8 @@
 # at once; NUM_ENVS (default 1024) envs each; EVAL_TIMEOUT (seconds, default none) stops one that
 # overruns; METRICS (comma-separated) picks the summary's columns.
 set -uo pipefail
+# Precompiled warp kernels, when carried (benchmarks/warp_aot.py).
+source "$(dirname "$0")/gpu_kernels.sh"
 STEPS=$1; shift
 OUT=${OUT:-out}; PARALLEL=${PARALLEL:-6}; DIR=${EVAL_DIR:-/tmp/ce_evals}
 mkdir -p "$OUT" "$DIR"; rm -f "$DIR"/eval_* "$DIR/specs.txt"

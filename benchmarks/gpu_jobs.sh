@@ -10,6 +10,8 @@
 # the committed checkpoints), else starts fresh; it leaves its newest checkpoint in $STATE/TASK.pt
 # for the next call. STATE defaults to /tmp/ce_state (/tmp survives between calls while warm).
 set -uo pipefail
+# Precompiled warp kernels, when carried (benchmarks/warp_aot.py).
+source "$(dirname "$0")/gpu_kernels.sh"
 SECONDS_BUDGET=$1; shift
 OUT=${OUT:-out}; STATE=${STATE:-/tmp/ce_state}; INIT=${INIT:-}
 mkdir -p "$OUT" "$STATE"

@@ -8,6 +8,8 @@
 #   RESUME=.resume/model_500.pt bash benchmarks/gpu_train_eval.sh Quadruped-MultiGait 8192 480
 # key=value overrides apply to training and evaluation; EVAL_OVERRIDES="k=v ..." to evaluation only.
 set -uo pipefail
+# Precompiled warp kernels, when carried (benchmarks/warp_aot.py).
+source "$(dirname "$0")/gpu_kernels.sh"
 TASK=$1; NUM_ENVS=$2; SECONDS_BUDGET=$3; EVAL_STEPS=${4:-1000}; shift $(( $# < 4 ? $# : 4 ))
 OUT=${OUT:-out}; mkdir -p "$OUT"
 RESUME_ARGS=(); [ -n "${RESUME:-}" ] && RESUME_ARGS=(--checkpoint "$RESUME")
