@@ -164,17 +164,13 @@ def play(task: Any, args: argparse.Namespace, checkpoint: Path | None) -> int:
 # Video -------------------------------------------------------------------------------------
 
 def goal_markers(env: Any, env_id: int) -> list:
-    """Spheres for the goals of every command term that draws them (contact targets by phase)."""
-    import numpy as np
-
-    from contact_explicit.viz import Marker
-
+    """Markers for the goals of every command term that draws them (contact targets by phase,
+    object target poses)."""
     markers = []
     for term in env.command_manager.terms.values():
         draw = getattr(term, "debug_markers", None)
         if draw is not None:
-            markers += [Marker(np.asarray(pos, dtype=np.float64), radius, np.asarray(rgba, dtype=np.float64))
-                        for pos, radius, rgba in draw(env_id)]
+            markers += draw(env_id)
     return markers
 
 

@@ -400,3 +400,15 @@ def test_range_curriculum_rejects_bad_settings():
     with pytest.raises(ConfigError, match="demote_goals <= promote_goals"):
         make_env(small_task("Humanoid-Bimanual", 2, overrides=(
             "env.curriculum.repose_ranges.params.demote_goals=5.0",)), device="cpu", verbose=False)
+
+
+def test_video_markers_show_the_hands_goals_and_the_target_pose(bimanual_env):
+    import play
+
+    cmd = bimanual_env.command_manager.get("object_pose")
+    markers = play.goal_markers(bimanual_env, 1)
+    assert len(markers) == 5                      # p_1 and p_2 of both hands, and the target box
+    target = markers[-1]
+    assert np.allclose(target.half_extents, [0.1, 0.1, 0.115]) and np.allclose(target.pos, cmd.target_pos[1].numpy())
+    assert np.allclose(target.quat, cmd.target_quat[1].numpy() / cmd.target_quat[1].norm().item())
+    assert all(m.half_extents is None for m in markers[:-1])

@@ -49,22 +49,29 @@ _SCRIPT = textwrap.dedent(
     data = mujoco.MjData(mjm)
     markers = [
         Marker(pos=np.array([0.0, 0.35, 0.3]), radius=0.12, rgba=np.array([1.0, 0.0, 0.0, 1.0])),
-        Marker(pos=np.array([0.0, -0.35, 0.3]), radius=0.12, rgba=np.array([0.0, 1.0, 0.0, 1.0])),
+        # An oriented box (an object's target pose), turned 45 degrees about z.
+        Marker(pos=np.array([0.0, -0.35, 0.3]), radius=0.0, rgba=np.array([0.0, 1.0, 0.0, 1.0]),
+               half_extents=np.array([0.1, 0.1, 0.1]), quat=np.array([np.cos(np.pi / 8), 0.0, 0.0, np.sin(np.pi / 8)])),
     ]
     with VideoRecorder(mjm, mp4_path, width=160, height=120, fps=20, track_body="box",
                        distance=2.0, elevation=-20, azimuth=135) as rec:
         for _ in range(10):
             for _ in range(5):
                 mujoco.mj_step(mjm, data)
-            rec.add_frame(data.qpos.copy(), markers)
+            last = rec.add_frame(data.qpos.copy(), markers)
         frames = rec.frames_written
+        # The same box unturned covers other pixels: the orientation is drawn.
+        square = Marker(pos=markers[1].pos, radius=0.0, rgba=markers[1].rgba, half_extents=markers[1].half_extents)
+        other = rec.add_frame(data.qpos.copy(), [markers[0], square])
+        green = lambda f: (f[..., 1] > 150) & (f[..., 0] < 80) & (f[..., 2] < 80)
+        turned_differs = bool((green(last) != green(other)).sum() > 20)
     # Reference without markers (gif path): the red pixels must come from the marker.
     rec = VideoRecorder(mjm, gif_path, width=160, height=120, fps=20, track_body="box")
     for _ in range(2):  # distinct frames: pillow merges identical consecutive gif frames
         mujoco.mj_step(mjm, data)
         rec.add_frame(data.qpos.copy())
     assert rec.close() == gif_path
-    print(json.dumps({"frames": frames}))
+    print(json.dumps({"frames": frames, "turned_differs": turned_differs}))
     """
 )
 
@@ -90,15 +97,15 @@ def test_video_recorder_writes_mp4_with_markers(tmp_path: Path) -> None:
         timeout=300,
     )
     assert proc.returncode == 0, f"render subprocess failed:\nstdout:\n{proc.stdout}\nstderr:\n{proc.stderr}"
-    assert json.loads(proc.stdout.strip().splitlines()[-1]) == {"frames": 10}
+    assert json.loads(proc.stdout.strip().splitlines()[-1]) == {"frames": 10, "turned_differs": True}
 
     assert mp4_path.exists() and mp4_path.stat().st_size > 1024
     with imageio.get_reader(str(mp4_path)) as reader:
         frames = [np.asarray(f) for f in reader]
-    assert len(frames) == 10
+    assert len(frames) == 11
     assert all(f.shape == (120, 160, 3) for f in frames)
 
-    last = frames[-1]
+    last = frames[-2]  # the last frame with the turned box
     assert last.std() > 1.0, "frame is uniform: nothing was rendered"
     red = _red_mask(last)
     assert red.sum() > 0, "no red pixels: the red marker was not drawn"

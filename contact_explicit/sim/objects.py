@@ -57,13 +57,18 @@ class ObjectCfg:
             raise ConfigError(f"object pos needs 3 values, got {self.pos}")
 
     @property
+    def half_extents(self) -> list[float]:
+        """Half-sizes of the object's bounding box in its own frame (m)."""
+        if self.shape == "cuboid":
+            return [v / 2 for v in self.size]
+        if self.shape == "cylinder":
+            return [self.size[0], self.size[0], self.size[1] / 2]
+        return [self.size[0]] * 3
+
+    @property
     def half_height(self) -> float:
         """Distance from the centre to the bottom when resting upright (m)."""
-        if self.shape == "cuboid":
-            return self.size[2] / 2
-        if self.shape == "cylinder":
-            return self.size[1] / 2
-        return self.size[0]
+        return self.half_extents[2]
 
 
 @dataclass

@@ -85,17 +85,22 @@ def ensure_headless_gl() -> str | None:
 
 @dataclass
 class Marker:
-    """A sphere drawn as a scene decoration (e.g. a contact target coloured by phase).
+    """A scene decoration: a sphere (e.g. a contact target coloured by phase) or, with
+    ``half_extents``, an oriented box (e.g. an object's target pose).
 
     Attributes:
         pos: world position, shape ``(3,)``.
-        radius: sphere radius in metres.
+        radius: sphere radius in metres (ignored for a box).
         rgba: colour, shape ``(4,)``, components in ``[0, 1]``.
+        half_extents: box half-sizes in metres, shape ``(3,)``; None draws a sphere.
+        quat: box orientation (w, x, y, z), shape ``(4,)``; None is the world frame.
     """
 
     pos: np.ndarray
     radius: float
     rgba: np.ndarray
+    half_extents: np.ndarray | None = None
+    quat: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         self.pos = np.asarray(self.pos, dtype=np.float64).reshape(-1)
@@ -105,8 +110,17 @@ class Marker:
             raise ValueError(f"Marker.pos must have shape (3,), got {self.pos.shape}")
         if self.rgba.shape != (4,):
             raise ValueError(f"Marker.rgba must have shape (4,), got {self.rgba.shape}")
-        if not self.radius > 0.0:
+        if self.half_extents is None and not self.radius > 0.0:
             raise ValueError(f"Marker.radius must be > 0, got {self.radius}")
+        if self.half_extents is not None:
+            self.half_extents = np.asarray(self.half_extents, dtype=np.float64).reshape(-1)
+            if self.half_extents.shape != (3,) or not (self.half_extents > 0).all():
+                raise ValueError(f"Marker.half_extents must be 3 positive sizes, got {self.half_extents}")
+        if self.quat is not None:
+            self.quat = np.asarray(self.quat, dtype=np.float64).reshape(-1)
+            if self.quat.shape != (4,) or not np.linalg.norm(self.quat) > 0:
+                raise ValueError(f"Marker.quat must be a nonzero (w, x, y, z), got {self.quat}")
+            self.quat = self.quat / np.linalg.norm(self.quat)
 
 
 class VideoRecorder:
@@ -221,12 +235,12 @@ class VideoRecorder:
         return self._frames
 
     def add_frame(self, qpos: np.ndarray, markers: Sequence[Marker] = ()) -> np.ndarray:
-        """Render the state ``qpos`` with ``markers`` drawn as spheres and append the frame.
+        """Render the state ``qpos`` with ``markers`` drawn and append the frame.
 
         Args:
             qpos: generalized positions of one environment, shape ``(nq,)`` (a CPU array; pass
                 ``env_qpos[i].cpu().numpy()`` for a batched torch tensor).
-            markers: spheres to draw; those beyond the scene's ``maxgeom`` are dropped (warned once).
+            markers: spheres and boxes to draw; those beyond the scene's ``maxgeom`` are dropped (warned once).
 
         Returns:
             The rendered frame, shape ``(height, width, 3)``, dtype uint8.
@@ -244,6 +258,7 @@ class VideoRecorder:
 
         scene = self._renderer.scene
         identity = np.eye(3, dtype=np.float64).reshape(9)
+        mat = np.zeros(9, dtype=np.float64)
         for marker in markers:
             if scene.ngeom >= scene.maxgeom:
                 if not self._warned_maxgeom:
@@ -254,15 +269,14 @@ class VideoRecorder:
                     )
                     self._warned_maxgeom = True
                 break
-            r = marker.radius
-            mujoco.mjv_initGeom(
-                scene.geoms[scene.ngeom],
-                mujoco.mjtGeom.mjGEOM_SPHERE,
-                np.array([r, r, r], dtype=np.float64),
-                marker.pos,
-                identity,
-                marker.rgba,
-            )
+            if marker.half_extents is None:
+                kind, size, rot = mujoco.mjtGeom.mjGEOM_SPHERE, np.full(3, marker.radius), identity
+            else:
+                kind, size, rot = mujoco.mjtGeom.mjGEOM_BOX, marker.half_extents, identity
+                if marker.quat is not None:
+                    mujoco.mju_quat2Mat(mat, marker.quat)
+                    rot = mat
+            mujoco.mjv_initGeom(scene.geoms[scene.ngeom], kind, size, marker.pos, rot, marker.rgba)
             scene.ngeom += 1
 
         frame = self._renderer.render()

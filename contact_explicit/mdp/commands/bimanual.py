@@ -339,7 +339,13 @@ class BimanualObjectCommand(ContactGoalBase):
         out["pose_goals_reached"] = self.metrics["pose_goals_reached"].clone()
         return out
 
-    def debug_markers(self, env_id: int):
-        markers = super().debug_markers(env_id)
-        markers.append((self.target_pos[env_id].tolist(), 0.02, (1.0, 0.2, 0.8, 0.8)))
-        return markers
+    TARGET_COLOUR = (0.2, 0.9, 0.3, 0.35)
+    """The object's target pose: a translucent green box of the object's extents (as in the paper's figures)."""
+
+    def debug_markers(self, env_id: int) -> list:
+        """The hands' contact goals (see the base class) and the object's target pose."""
+        from contact_explicit.viz import Marker
+
+        return [*super().debug_markers(env_id),
+                Marker(self.target_pos[env_id].tolist(), 0.02, self.TARGET_COLOUR,
+                       half_extents=self.object.cfg.half_extents, quat=self.target_quat[env_id].tolist())]

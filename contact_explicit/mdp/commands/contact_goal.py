@@ -157,15 +157,18 @@ class ContactGoalBase(CommandTerm):
 
     PHASE_COLOURS = {"hold": (0.1, 0.8, 0.2, 0.9), "reach": (1.0, 0.8, 0.0, 0.9), "detach": (0.2, 0.4, 1.0, 0.9)}
 
-    def debug_markers(self, env_id: int) -> list[tuple[list[float], float, tuple[float, ...]]]:
-        """(position, radius, rgba) of env ``env_id``'s goals: p_1 coloured by phase, p_2 faint."""
+    def debug_markers(self, env_id: int) -> list:
+        """Markers (``contact_explicit.viz.Marker``) of env ``env_id``'s goals: p_1 coloured by
+        phase, p_2 small and faint."""
+        from contact_explicit.viz import Marker
+
         phases = {k: v[env_id].tolist() for k, v in self.phases.items()}
         p1, p2 = self.location[env_id].tolist(), self.next_location[env_id].tolist()
         out = []
         for e in range(len(p1)):
             phase = next(k for k in ("hold", "reach", "detach") if phases[k][e])
-            out.append((p1[e], 0.03, self.PHASE_COLOURS[phase]))
-            out.append((p2[e], 0.015, (0.8, 0.8, 0.8, 0.5)))
+            out.append(Marker(p1[e], 0.03, self.PHASE_COLOURS[phase]))
+            out.append(Marker(p2[e], 0.015, (0.8, 0.8, 0.8, 0.5)))
         return out
 
 
