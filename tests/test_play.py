@@ -55,8 +55,9 @@ def test_play_errors(checkpoint, capsys):
 
 @pytest.mark.skipif(find_library("EGL") is None, reason="EGL libraries missing (apt-get install libegl1 libgl1-mesa-dri)")
 def test_play_records_video(checkpoint, tmp_path):
+    # As the README runs it: no MUJOCO_GL and no display; play.py selects EGL before mujoco loads.
     video = tmp_path / "play.mp4"
-    env = {**os.environ, "MUJOCO_GL": "egl"}
+    env = {k: v for k, v in os.environ.items() if k not in ("MUJOCO_GL", "DISPLAY")}
     res = subprocess.run([sys.executable, str(ROOT / "play.py"), "--task", "Quadruped-Velocity", "--checkpoint",
                           str(checkpoint), "--num_envs", "1", "--steps", "10", "--video", str(video),
                           "--video_steps", "10", "--device", "cpu"], env=env, capture_output=True, text=True, cwd=ROOT)

@@ -10,7 +10,6 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass
 
-from contact_explicit.sim.simulation import resolve_device
 from contact_explicit.utils.config import ConfigError
 
 #: NVLink multicast stays off in NCCL, PyTorch's symmetric memory and NVSHMEM: on shared
@@ -60,5 +59,9 @@ def distributed_context(device: str, seed: int, environ: dict | None = None) -> 
         device = f"cuda:{local_rank}"
         set_nccl_defaults(env)
     else:
+        # Imported here: play.py and train.py import this module before they may choose MuJoCo's
+        # OpenGL backend (which binds when mujoco is first imported).
+        from contact_explicit.sim.simulation import resolve_device
+
         device = resolve_device(device)
     return DistributedContext(world_size, rank, local_rank, device, seed + rank)
