@@ -412,3 +412,20 @@ def test_video_markers_show_the_hands_goals_and_the_target_pose(bimanual_env):
     assert np.allclose(target.half_extents, [0.1, 0.1, 0.115]) and np.allclose(target.pos, cmd.target_pos[1].numpy())
     assert np.allclose(target.quat, cmd.target_quat[1].numpy() / cmd.target_quat[1].norm().item())
     assert all(m.half_extents is None for m in markers[:-1])
+
+
+def test_a_scripted_lift_reaches_the_curriculums_first_goals_but_not_the_full_ranges():
+    # The curriculum's start pays the goal bonus for a lift that a script manages (squeeze, lift
+    # with the hands kept turned as at the start): at least the 3 goals per episode that widen the
+    # ranges. The same lift against targets from the full training ranges reaches fewer.
+    goals = {}
+    for scale in (0.0, 1.0):
+        hands = ScriptedHands("Humanoid-Bimanual-Repose")
+        cmd = hands.env.command_manager.get("object_pose")
+        assert cmd.range_scale == 0.0                      # the task's curriculum starts at 0
+        cmd.set_range_scale(scale)
+        cmd.reset(torch.ones(1, dtype=torch.bool))         # targets from the rescaled bank
+        for dy, dz, steps in ((0.05, 0.0, 60), (-0.02, 0.0, 50), (-0.02, 0.12, 100), (-0.02, 0.12, 100)):
+            hands.move([[0.0, 0.1 + dy, dz], [0.0, -(0.1 + dy), dz]], steps, keep_orientation=True)
+        goals[scale] = int(cmd.metrics["pose_goals_reached"][0])
+    assert goals[1.0] < 3 <= goals[0.0], goals
