@@ -7,7 +7,9 @@ _K=${GPU_KERNELS:-.gpu-kernels/kernels.tar.xz}
 if [ -f "$_K" ]; then
   _D=$(python3 -c "import warp as wp; wp.config.quiet = True; wp.init(); print(wp.config.kernel_cache_dir)" 2>/dev/null | tail -1)
   _M="$_D/.unpacked_$(md5sum "$_K" | cut -c1-12)"
-  if [ ! -f "$_M" ]; then
+  if [ -z "$_D" ]; then
+    echo "gpu_kernels.sh: warp is not importable by python3 here; $_K not unpacked" >&2
+  elif [ ! -f "$_M" ]; then
     mkdir -p "$_D" && tar -xJf "$_K" -C "$_D" && touch "$_M" \
       && echo "warp kernels from $_K unpacked into $_D"
   fi
