@@ -35,3 +35,27 @@ def test_default_columns_follow_the_command(tmp_path, capsys):
         path.write_text(json.dumps({"metrics": metrics}))
         assert results_table.main([str(path)]) == 0
         assert capsys.readouterr().out.splitlines()[0] == f"| group | {' | '.join(expected)} |"
+
+
+def test_tb_export_merges_resumed_runs_into_a_csv_and_a_table(tmp_path, capsys):
+    # Two event files of one run (the second resumed at iteration 2, logging it again): the CSV
+    # has one row per iteration, the later file wins, and the table reads back from the CSV.
+    import tb_export
+    from torch.utils.tensorboard import SummaryWriter
+
+    for name, steps in (("a", range(0, 3)), ("b", range(2, 5))):
+        with SummaryWriter(str(tmp_path / name)) as w:
+            for it in steps:
+                w.add_scalar("Train/mean_reward", 10.0 * it + (0.5 if name == "b" else 0.0), it)
+                w.add_scalar("Metrics/object_pose/hamming_distance", 1.0 / (it + 1), it)
+                w.add_scalar("Loss/value_function", 99.0, it)            # not among the kept tags
+    events = [str(next((tmp_path / n).iterdir())) for n in ("a", "b")]
+    csv_path = tmp_path / "run.csv"
+    assert tb_export.main([*events, "--csv", str(csv_path)]) == 0
+    assert "5 iterations x 2 scalars" in capsys.readouterr().out
+    assert tb_export.main([str(csv_path), "--at", "1,2,4", "--columns", "Train/mean_reward"]) == 0
+    rows = [line for line in capsys.readouterr().out.splitlines() if line.startswith("| ") and "iteration" not in line]
+    assert rows == ["| 1 | 10.000 |", "| 2 | 20.500 |", "| 4 | 40.500 |"]
+    with pytest.raises(SystemExit):
+        tb_export.main([str(csv_path), "--at", "1", "--columns", "Loss/value_function"])
+    assert "unknown column(s) ['Loss/value_function']" in capsys.readouterr().err
