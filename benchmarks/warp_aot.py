@@ -11,12 +11,18 @@ differs there (other code, other options) is simply compiled as before.
 
     python benchmarks/warp_aot.py --task Humanoid-Bimanual --task Quadruped-MultiGait
     # writes .gpu-kernels/kernels.tar.xz (git-ignored); carry ".gpu-kernels" with ".gpu-b"
+    python benchmarks/warp_aot.py --task Humanoid-Bimanual \
+        --task "Humanoid-Bimanual env.scene.objects.object.shape=cylinder env.scene.objects.object.size=[0.1,0.23]"
+
+A ``--task`` value may carry config overrides after the name: scenes with other geom types
+(an evaluation's cylinder or sphere) use other collision kernels.
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import shlex
 import sys
 import tarfile
 import tempfile
@@ -32,7 +38,8 @@ CUDA_SUFFIXES = (".cubin", ".ptx", ".meta")
 
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--task", action="append", required=True, help="task whose kernels to compile (repeatable)")
+    p.add_argument("--task", action="append", required=True,
+                   help="task whose kernels to compile, optionally followed by overrides (repeatable)")
     p.add_argument("--arch", type=int, default=90, help="CUDA architecture of the GPU machine (H100 and H200: 90)")
     p.add_argument("--out", default=str(ROOT / ".gpu-kernels" / "kernels.tar.xz"))
     p.add_argument("--steps", type=int, default=3, help="env steps per task (with a reset before)")
@@ -47,16 +54,17 @@ def main(argv=None) -> int:
     from contact_explicit.tasks import load_task
     from contact_explicit.utils.config import ConfigError
 
-    for name in args.task:
+    for spec in args.task:
+        name, *overrides = shlex.split(spec)
         try:
-            env = make_env(load_task(name, ["env.num_envs=2"]), device="cpu", verbose=False)
+            env = make_env(load_task(name, [*overrides, "env.num_envs=2"]), device="cpu", verbose=False)
         except ConfigError as err:
             print(f"error: {err}", file=sys.stderr)
             return 2
         env.reset()
         for _ in range(args.steps):
             env.step(torch.zeros(env.num_envs, env.num_actions))
-        print(f"{name}: {sum(1 for m in user_modules.values() if m.execs)} warp modules loaded so far")
+        print(f"{spec}: {sum(1 for m in user_modules.values() if m.execs)} warp modules loaded so far")
 
     # One folder per module named as warp's cache names it, holding only the CUDA artifacts.
     staging = Path(tempfile.mkdtemp(prefix="warp_aot_"))
