@@ -242,7 +242,7 @@ def test_range_curriculum_starts_with_a_short_lift_and_follows_the_goals_reached
         cmd.task.fill_(0)
         cmd.metrics["pose_goals_reached"].fill_(goals)
         env.common_step_counter += steps
-        return term(env, torch.ones(4, dtype=torch.bool))
+        return float(term(env, torch.ones(4, dtype=torch.bool)))
 
     assert episodes_end(5.0) == pytest.approx(0.1)                # >= 3 goals per episode: wider
     d, angle = _bank_offsets(cmd)
@@ -385,9 +385,9 @@ def test_checkpoint_keeps_the_curriculum_scale(tmp_path):
     runner.save(str(tmp_path / "model.pt"))
     env2, runner2 = env_and_runner()
     cmd2 = env2.command_manager.get("object_pose")
-    assert cmd2.range_scale == 0.0                          # a fresh run starts the curriculum at 0
+    assert float(cmd2.range_scale) == 0.0                   # a fresh run starts the curriculum at 0
     runner2.load(str(tmp_path / "model.pt"))
-    assert cmd2.range_scale == pytest.approx(0.4) and env2.common_step_counter == 480
+    assert float(cmd2.range_scale) == pytest.approx(0.4) and env2.common_step_counter == 480
     d, _ = _bank_offsets(cmd2)
     assert d[:, 1].abs().max() <= 0.4 * 0.15 + 1e-6 and d[:, 1].abs().max() > 0.05
 
@@ -422,7 +422,7 @@ def test_a_scripted_lift_reaches_the_curriculums_first_goals_but_not_the_full_ra
     for scale in (0.0, 1.0):
         hands = ScriptedHands("Humanoid-Bimanual-Repose")
         cmd = hands.env.command_manager.get("object_pose")
-        assert cmd.range_scale == 0.0                      # the task's curriculum starts at 0
+        assert float(cmd.range_scale) == 0.0               # the task's curriculum starts at 0
         cmd.set_range_scale(scale)
         cmd.reset(torch.ones(1, dtype=torch.bool))         # targets from the rescaled bank
         for dy, dz, steps in ((0.05, 0.0, 60), (-0.02, 0.0, 50), (-0.02, 0.12, 100), (-0.02, 0.12, 100)):

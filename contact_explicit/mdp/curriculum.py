@@ -30,7 +30,7 @@ class PoseRangeCurriculum(ManagerTerm):
     (at 0: every target is a short lift of the box as it stands) and moves the scale by ``step``
     every ``interval`` env steps: up when the repose episodes that ended meanwhile reached at
     least ``promote_goals`` pose goals on average, down when they reached fewer than
-    ``demote_goals``. Reading those two sums is the term's one host sync per interval. The scale
+    ``demote_goals``. The decision is made on the device (no host sync in the step). The scale
     is saved in checkpoints and restored on resume. Play and evaluation drop curricula
     (``play.py``), so they see the task's full ranges.
     """
@@ -66,30 +66,28 @@ class PoseRangeCurriculum(ManagerTerm):
         self._last_decision = env.common_step_counter
 
     def state_dict(self) -> dict:
-        return {"range_scale": self.command.range_scale}
+        return {"range_scale": float(self.command.range_scale)}
 
     def load_state_dict(self, state: dict) -> None:
         """Continue at the saved scale (checkpoints keep it, so a resumed run does not start over)."""
         self.command.set_range_scale(float(state["range_scale"]))
         self._last_decision = self.env.common_step_counter
 
-    def __call__(self, env: "ManagerBasedRlEnv", env_mask: torch.Tensor) -> float:
+    def __call__(self, env: "ManagerBasedRlEnv", env_mask: torch.Tensor) -> torch.Tensor:
         p, cmd = self.params, self.command
         ended = env_mask & (cmd.task == 0)
         self._goals += (cmd.metrics["pose_goals_reached"] * ended).sum()
         self._episodes += ended.sum()
         if env.common_step_counter - self._last_decision >= p.interval:
             self._last_decision = env.common_step_counter
-            episodes = int(self._episodes.item())
-            if episodes > 0:
-                mean = float(self._goals.item()) / episodes
-                scale = cmd.range_scale
-                if mean >= p.promote_goals:
-                    scale = min(1.0, scale + p.step)
-                elif mean < p.demote_goals:
-                    scale = max(p.start, scale - p.step)
-                if scale != cmd.range_scale:
-                    cmd.set_range_scale(scale)
-                self._goals.zero_()
-                self._episodes.zero_()
+            seen = self._episodes > 0                      # no episode ended: keep the scale
+            mean = self._goals / self._episodes.clamp(min=1.0)
+            scale = cmd.range_scale
+            wider = (scale + p.step).clamp(max=1.0)
+            narrower = (scale - p.step).clamp(min=p.start)
+            scale = torch.where(seen & (mean >= p.promote_goals), wider,
+                                torch.where(seen & (mean < p.demote_goals), narrower, scale))
+            cmd.set_range_scale(scale)
+            self._goals.zero_()
+            self._episodes.zero_()
         return cmd.range_scale

@@ -124,9 +124,10 @@ class Runner(OnPolicyRunner):
             length = statistics.mean(logger.lenbuffer) if len(logger.lenbuffer) else float("nan")
             done = it + 1 - kw["start_it"]
             eta = (time.time() - start) / done * (total - kw["start_it"] - done)
-            # Curricula report host numbers (python floats): showing them costs no sync.
-            curricula = "".join(f"  {name} {value:.2f}" for name, value in self.env.curriculum_manager.state.items()
-                                if isinstance(value, float))
+            # Curricula's values (numbers or 0-dim tensors; reading one here, once per iteration, is
+            # outside the env step).
+            curricula = "".join(f"  {name} {float(value):.2f}" for name, value in self.env.curriculum_manager.state.items()
+                                if isinstance(value, (int, float)) or (isinstance(value, torch.Tensor) and value.numel() == 1))
             print(f"[{self.task_name}] it {it + 1}/{total}  {fps / 1e3:.0f}k steps/s "
                   f"(collect {kw['collect_time']:.2f} s, learn {kw['learn_time']:.2f} s)  reward {rew:.2f}  "
                   f"ep len {length:.0f}  ent coef {kw['loss_dict'].get('entropy_coef', float('nan')):.4f}"

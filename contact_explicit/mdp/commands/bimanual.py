@@ -192,15 +192,21 @@ class BimanualObjectCommand(ContactGoalBase):
         """Position offsets and roll-pitch-yaw at range scale 1, (size, 6)."""
         # The point of each range nearest the rest pose: where a shrunk range ends up.
         self._range_origin = torch.clamp(torch.zeros(6, device=self.device), lo, hi)
+        self.range_scale = torch.zeros((), device=self.device)
+        """Current scale of the repose ranges (0-dim tensor; see :meth:`set_range_scale`)."""
         self.set_range_scale(self.params.range_scale)
 
-    def set_range_scale(self, scale: float) -> None:
-        """Shrink (scale < 1) the repose ranges about their points nearest the rest pose; rebuilds
-        the target bank, so call it between decisions, not every step."""
-        if not 0.0 <= scale <= 1.0:
+    def set_range_scale(self, scale: float | torch.Tensor) -> None:
+        """Shrink (scale < 1) the repose ranges about their points nearest the rest pose and
+        rebuild the target bank (a few device ops on the bank: call it per decision, not per
+        step). A number must lie in [0, 1]; a 0-dim tensor (a curriculum's decision, made on the
+        device) is clamped to it, with no host sync."""
+        if isinstance(scale, torch.Tensor):
+            scale = scale.clamp(0.0, 1.0)
+        elif not 0.0 <= scale <= 1.0:
             raise ConfigError(f"{self.name}: range scale must be in [0, 1], got {scale}")
-        self.range_scale = float(scale)
-        o = self._range_origin + scale * (self._bank_offsets - self._range_origin)
+        self.range_scale.copy_(torch.as_tensor(scale, dtype=torch.float32))
+        o = self._range_origin + self.range_scale * (self._bank_offsets - self._range_origin)
         size = o.shape[0]
         self._bank_pos = self.object.default_pos + o[:, :3]
         self._bank_quat = quat_mul(self.object.default_quat.expand(size, 4),
