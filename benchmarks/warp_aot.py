@@ -67,26 +67,27 @@ def main(argv=None) -> int:
         print(f"{spec}: {sum(1 for m in user_modules.values() if m.execs)} warp modules loaded so far")
 
     # One folder per module named as warp's cache names it, holding only the CUDA artifacts.
-    staging = Path(tempfile.mkdtemp(prefix="warp_aot_"))
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
     t0, compiled, failed = time.time(), 0, []
     modules = [m for m in user_modules.values() if m.kernels]
     modules.sort(key=lambda m: not m.execs)   # the ones the tasks loaded first
-    for module in modules[:args.max_modules]:
-        try:
-            folder = staging / module.get_module_identifier()
-            for use_ptx in (False, True):
-                wp.compile_aot_module(module, arch=args.arch, use_ptx=use_ptx, module_dir=folder)
-            compiled += 1
-        except Exception as err:  # a module that cannot compile here will compile on the GPU as before
-            failed.append(f"{module.name} ({type(err).__name__})")
-    out = Path(args.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_suffix(out.suffix + ".tmp")
-    files = sorted(f for f in staging.rglob("*") if f.is_file() and f.name.endswith(CUDA_SUFFIXES))
-    with tarfile.open(tmp, "w:xz") as tar:
-        for f in files:
-            tar.add(f, arcname=str(f.relative_to(staging)))
-    os.replace(tmp, out)
+    with tempfile.TemporaryDirectory(prefix="warp_aot_") as tmpdir:
+        staging = Path(tmpdir)
+        for module in modules[:args.max_modules]:
+            try:
+                folder = staging / module.get_module_identifier()
+                for use_ptx in (False, True):
+                    wp.compile_aot_module(module, arch=args.arch, use_ptx=use_ptx, module_dir=folder)
+                compiled += 1
+            except Exception as err:  # a module that cannot compile here will compile on the GPU as before
+                failed.append(f"{module.name} ({type(err).__name__})")
+        tmp = out.with_suffix(out.suffix + ".tmp")
+        files = sorted(f for f in staging.rglob("*") if f.is_file() and f.name.endswith(CUDA_SUFFIXES))
+        with tarfile.open(tmp, "w:xz") as tar:
+            for f in files:
+                tar.add(f, arcname=str(f.relative_to(staging)))
+        os.replace(tmp, out)   # an interrupted run never leaves a truncated archive behind
     print(f"compiled {compiled} modules for sm_{args.arch} in {time.time() - t0:.0f} s"
           f"{'; not compiled: ' + ', '.join(failed) if failed else ''}")
     print(f"wrote {out}: {len(files)} files, {out.stat().st_size / 1e6:.1f} MB (warp {wp.config.version})")
