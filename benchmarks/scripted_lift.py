@@ -25,12 +25,17 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from contact_explicit.sim.kinematics import chain_joints, site_ik  # noqa: E402
 
 
+def driven_joints(env, action: str = "arms") -> list[int]:
+    """MuJoCo joint ids of the joints that action term ``action`` drives, in its order."""
+    mjm, term = env.sim.mj_model, env.action_manager.terms[action]
+    return [mjm.joint(env.robot.joint_names[j]).id for j in term.joint_ids]
+
+
 def arm_chains(env, action: str = "arms") -> list[list[int]]:
     """Per end-effector, the MuJoCo joint ids (root first) that action term ``action`` drives
     and that move the end-effector's site."""
-    mjm, term = env.sim.mj_model, env.action_manager.terms[action]
-    driven = [mjm.joint(env.robot.joint_names[j]).id for j in term.joint_ids]
-    return [chain_joints(mjm, site, driven) for site in env.robot.ee_site_ids]
+    driven = driven_joints(env, action)
+    return [chain_joints(env.sim.mj_model, site, driven) for site in env.robot.ee_site_ids]
 
 
 class ScriptedHands:
@@ -52,7 +57,7 @@ class ScriptedHands:
         self.data.qpos[:] = env.sim.qpos[0].numpy()
         self.rest = self.obj.default_pos.numpy().astype(np.float64)
         self._chains = arm_chains(env)
-        self._driven = [self.mjm.joint(env.robot.joint_names[j]).id for j in self.arms.joint_ids]
+        self._driven = driven_joints(env)
         mujoco.mj_kinematics(self.mjm, self.data)
         self.start_quats = []
         """Each hand site's orientation at the default pose (wxyz)."""

@@ -242,7 +242,7 @@ class BimanualObjectCommand(ContactGoalBase):
     def _plan_turn(self, mask: torch.Tensor) -> None:
         """Reorient: one turn from the object's heading now, and the turn after it, where ``mask`` is set."""
         turned = self._turns_from(self.heading)
-        rest_pos = self.object.default_pos.expand(self.num_envs, 3)
+        rest_pos, _ = self._rest()
         self._set_targets(mask, rest_pos, turned[0], rest_pos, turned[1])
 
     # Errors --------------------------------------------------------------------------------
