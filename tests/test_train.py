@@ -157,3 +157,21 @@ def test_interrupt_saves_the_last_finished_iteration(tmp_path, capsys):
     assert sorted(p.name for p in run.glob("model_*.pt")) == ["model_0.pt", "model_1.pt"]
     assert torch.load(run / "model_1.pt", weights_only=False)["iter"] == 1
     assert "interrupted: saved" in capsys.readouterr().out
+
+
+def test_fused_optimizer_steps_every_parameter_as_the_unfused_one():
+    task = small_task(overrides=("agent.algorithm.fused_optimizer=true",))
+    alg = Runner(make_env(task, device="cpu", verbose=False), task.agent, task.name, None, "cpu").alg
+    params = [*alg.actor.parameters(), *alg.critic.parameters()]
+    assert alg.optimizer.defaults["fused"] is True
+    assert {id(p) for p in alg.optimizer.param_groups[0]["params"]} == {id(p) for p in params}
+    assert alg.optimizer.param_groups[0]["lr"] == alg.learning_rate
+    # One step from the same gradients moves the parameters as rsl-rl's own (unfused) Adam would.
+    copies = [p.detach().clone().requires_grad_(True) for p in params]
+    reference = torch.optim.Adam(copies, lr=alg.learning_rate)
+    for p, c in zip(params, copies):
+        p.grad = torch.randn_like(p)
+        c.grad = p.grad.clone()
+    alg.optimizer.step()
+    reference.step()
+    assert all(torch.allclose(p, c, atol=1e-6) for p, c in zip(params, copies))

@@ -1,4 +1,5 @@
-"""PPO with a decaying entropy coefficient (rsl-rl's PPO has no schedule)."""
+"""PPO with a decaying entropy coefficient (rsl-rl's PPO has no schedule) and, as an option, a
+fused optimizer step."""
 
 from __future__ import annotations
 
@@ -8,12 +9,23 @@ from rsl_rl.algorithms import PPO
 class EntropyDecayPPO(PPO):
     """PPO whose entropy coefficient decays linearly from ``entropy_coef`` to ``entropy_coef_final``
     over ``entropy_decay_updates`` updates; the update counter is saved with the checkpoint so a
-    resumed run continues the schedule where it stopped."""
+    resumed run continues the schedule where it stopped.
 
-    def __init__(self, *args, entropy_coef_final: float = 0.0, entropy_decay_updates: int = 1000, **kwargs):
+    ``fused_optimizer`` rebuilds rsl-rl's optimizer with ``fused=True``: one kernel per step for
+    all parameters instead of a few per parameter tensor (the same update; the PPO update is
+    bound by many small kernels, see docs/benchmarks.md)."""
+
+    def __init__(self, *args, entropy_coef_final: float = 0.0, entropy_decay_updates: int = 1000,
+                 fused_optimizer: bool = False, **kwargs):
         super().__init__(*args, **kwargs)
         if entropy_decay_updates < 1:
             raise ValueError(f"entropy_decay_updates must be >= 1, got {entropy_decay_updates}")
+        if fused_optimizer:
+            opt = self.optimizer
+            if "fused" not in opt.defaults:
+                raise ValueError(f"fused_optimizer: {type(opt).__name__} has no fused implementation; "
+                                 "use optimizer adam or adamw, or fused_optimizer false")
+            self.optimizer = type(opt)(opt.param_groups[0]["params"], lr=self.learning_rate, fused=True)
         self.entropy_coef_init = self.entropy_coef
         self.entropy_coef_final = entropy_coef_final
         self.entropy_decay_updates = entropy_decay_updates
