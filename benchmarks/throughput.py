@@ -41,6 +41,23 @@ def _timed(fn, reps: int, device: str) -> float:
     return time.perf_counter() - t0
 
 
+def _time_calls(obj, method: str, device: str) -> list[float]:
+    """Wrap ``obj.method`` so that each call's wall time (device synced around it) is appended to
+    the returned list: the benchmark's split of a training iteration into collection and update."""
+    inner, times = getattr(obj, method), []
+
+    def timed(*args, **kwargs):
+        _sync(device)
+        t0 = time.perf_counter()
+        out = inner(*args, **kwargs)
+        _sync(device)
+        times.append(time.perf_counter() - t0)
+        return out
+
+    setattr(obj, method, timed)
+    return times
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--task", required=True)
@@ -102,15 +119,19 @@ def main(argv=None) -> int:
             p.error(f"--train_variant '{spec}': expected NAME:agent.key=value[,agent.key=value...]")
         variants[vname] = load_task(args.task, [*args.overrides, *keys]).agent
     train_sps_of: dict[str, float] = {}
+    update_share_of: dict[str, float] = {}
     for vname, agent in variants.items():
         with contextlib.redirect_stdout(io.StringIO()):  # rsl-rl prints the model summaries
             runner = Runner(env, agent, task.name, log_dir=None, device=device)
         runner.learn(1)  # warm-up: allocations, cuDNN autotune
+        update_s = _time_calls(runner.alg, "update", device)
         _sync(device)
         t0 = time.perf_counter()
         runner.learn(args.train_iterations)
         _sync(device)
-        train_sps_of[vname] = n * agent.num_steps_per_env * args.train_iterations / (time.perf_counter() - t0)
+        elapsed = time.perf_counter() - t0
+        train_sps_of[vname] = n * agent.num_steps_per_env * args.train_iterations / elapsed
+        update_share_of[vname] = sum(update_s) / elapsed
         del runner
     train_sps = train_sps_of["default"]
 
@@ -120,16 +141,19 @@ def main(argv=None) -> int:
         "physics_steps_per_s": raw_sps, "env_steps_per_s": env_sps, "train_steps_per_s": train_sps,
         "env_to_physics_ratio": ratio,
         "train_steps_per_s_variants": {k: v for k, v in train_sps_of.items() if k != "default"},
+        "ppo_update_share": update_share_of,
         "train_variants": {spec.partition(":")[0]: spec.partition(":")[2] for spec in args.train_variant},
     }
     print(f"\n{task.name} on {gpu}, {n} envs, decimation {dec}")
     print(f"  raw physics (graph replay) : {raw_sps / 1e6:8.2f} M physics steps/s  "
           f"(= {raw_sps / dec / 1e6:.2f} M env steps/s at decimation {dec})")
     print(f"  env step, all managers     : {env_sps / 1e6:8.3f} M env steps/s{sync_note}")
-    print(f"  training (rsl-rl PPO)      : {train_sps / 1e6:8.3f} M steps/s")
+    print(f"  training (rsl-rl PPO)      : {train_sps / 1e6:8.3f} M steps/s  "
+          f"(PPO update {update_share_of['default']:.0%} of the time)")
     for vname, sps in train_sps_of.items():
         if vname != "default":
-            print(f"  training, variant {vname:9s}: {sps / 1e6:8.3f} M steps/s  ({sps / train_sps:.2f} x default)")
+            print(f"  training, variant {vname:9s}: {sps / 1e6:8.3f} M steps/s  ({sps / train_sps:.2f} x default; "
+                  f"update {update_share_of[vname]:.0%})")
     print(f"  ratio env / (raw / dec)    : {ratio:8.3f}")
     overflow = env.sim.overflow_report()
     if overflow:
