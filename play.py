@@ -122,6 +122,9 @@ def play(task: Any, args: argparse.Namespace, checkpoint: Path | None) -> int:
     runner, policy = load_policy(env, task, checkpoint, trained_for=args.from_task)
     source = checkpoint if checkpoint is not None else "untrained policy (--random)"
     print(f"[{task.name}] {env.num_envs} envs on {env.device}, policy: {source}")
+    if checkpoint is not None:
+        for line in training_config_note(runner.loaded_infos.get("task_cfg"), task):
+            print(line)
 
     if args.save_slim and checkpoint is not None:
         from contact_explicit.rl.runner import save_slim_checkpoint
@@ -159,6 +162,30 @@ def play(task: Any, args: argparse.Namespace, checkpoint: Path | None) -> int:
     if overflow:
         print(f"warning: {overflow}", file=sys.stderr)
     return 0
+
+
+#: Env settings that train.py and play.py set themselves (``--num_envs``; the log window, which
+#: training ties to the rollout length; curricula, off in play), left out of the note below.
+PLAY_SETTINGS = ("env.num_envs", "env.log_interval", "env.curriculum")
+
+
+def training_config_note(trained: dict | None, task: Any, most: int = 12) -> list[str]:
+    """Lines naming the env settings in which this run differs from the checkpoint's training
+    config (the user's overrides, or the task changed since the checkpoint was trained), so that
+    a policy played under other settings than it learnt under says so; none when they agree."""
+    from contact_explicit.utils.config import config_changes, to_dict
+
+    if not trained or "env" not in trained:  # checkpoints from before configs were saved with them
+        return []
+    changes = [c for c in config_changes(trained["env"], to_dict(task.env), "env.")
+               if not c[0].startswith(PLAY_SETTINGS)]
+    if not changes:
+        return []
+    lines = [f"[{task.name}] note: {len(changes)} env setting(s) differ from the checkpoint's training config:"]
+    lines += [f"    {key}: trained {old!r}, now {new!r}" for key, old, new in changes[:most]]
+    if len(changes) > most:
+        lines.append(f"    ... and {len(changes) - most} more")
+    return lines
 
 
 # Video -------------------------------------------------------------------------------------

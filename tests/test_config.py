@@ -79,3 +79,12 @@ def test_unknown_robot():
         from contact_explicit.robots.robot_cfg import load_robot_cfg
 
         load_robot_cfg("go3")
+
+
+def test_config_changes_lists_every_differing_leaf():
+    from contact_explicit.utils.config import MISSING, config_changes
+
+    old = {"a": 1, "b": {"c": [1, 2], "d": "x"}, "gone": 3}
+    new = {"a": 1, "b": {"c": (1, 2), "d": "y", "e": None}}
+    assert config_changes(old, new) == [("b.d", "x", "y"), ("b.e", MISSING, None), ("gone", 3, MISSING)]
+    assert config_changes(old, old) == []

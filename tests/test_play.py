@@ -53,6 +53,19 @@ def test_play_errors(checkpoint, capsys):
     assert "has obs_dims=" in capsys.readouterr().err
 
 
+def test_play_names_settings_that_differ_from_training(checkpoint, capsys):
+    run = ["--task", "Quadruped-Velocity", "--checkpoint", str(checkpoint), "--num_envs", "2", "--steps", "2",
+           "--device", "cpu"]
+    assert play.main(run) == 0
+    assert "differ from the checkpoint's training config" not in capsys.readouterr().out
+    assert play.main([*run, "env.observations.policy.enable_corruption=false",
+                      "env.rewards.track_lin_vel_xy.weight=2.5"]) == 0
+    out = capsys.readouterr().out
+    assert "2 env setting(s) differ from the checkpoint's training config" in out
+    assert "env.observations.policy.enable_corruption: trained True, now False" in out
+    assert "env.rewards.track_lin_vel_xy.weight: trained 1.5, now 2.5" in out
+
+
 @pytest.mark.skipif(find_library("EGL") is None, reason="EGL libraries missing (apt-get install libegl1 libgl1-mesa-dri)")
 def test_play_records_video(checkpoint, tmp_path):
     # As the README runs it: no MUJOCO_GL and no display; play.py selects EGL before mujoco loads.

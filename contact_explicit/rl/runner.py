@@ -151,8 +151,11 @@ class Runner(OnPolicyRunner):
         if load_cfg is None and infos.get("slim"):
             # A slim checkpoint has the networks but no optimizer state: Adam starts afresh.
             load_cfg = {"actor": True, "critic": True, "optimizer": False, "iteration": True}
-            print(f"note: '{path}' is a slim checkpoint (no optimizer state); the optimizer starts afresh")
+            print(f"note: '{path}' is a slim checkpoint (no optimizer state): training resumed from it starts "
+                  "the optimizer afresh")
         loaded = super().load(path, load_cfg, strict, map_location=map_location or self.device)
+        self.loaded_infos = infos
+        """The loaded checkpoint's ``infos`` (task, sizes, training config, curricula)."""
         # Curricula continue where they were (play and evaluation have none: nothing to restore).
         if "curriculum" in infos and self.env.curriculum_manager.terms:
             skipped = self.env.curriculum_manager.load_state_dict(infos["curriculum"])

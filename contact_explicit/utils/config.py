@@ -254,6 +254,22 @@ def to_dict(obj: Any) -> Any:
     return obj
 
 
+#: Stands for a key that one of two configs compared by :func:`config_changes` lacks.
+MISSING = "(absent)"
+
+
+def config_changes(old: Any, new: Any, prefix: str = "") -> list[tuple[str, Any, Any]]:
+    """``(dotted key, old value, new value)`` for every leaf where two plain-data configs (as
+    :func:`to_dict` makes them) differ; a key present on one side only has ``MISSING`` on the other."""
+    if isinstance(old, dict) and isinstance(new, dict):
+        out = []
+        for key in [*old, *(k for k in new if k not in old)]:
+            out += config_changes(old.get(key, MISSING), new.get(key, MISSING), f"{prefix}{key}.")
+        return out
+    same = old == new or (isinstance(old, (list, tuple)) and isinstance(new, (list, tuple)) and list(old) == list(new))
+    return [] if same else [(prefix[:-1], old, new)]
+
+
 def check_params(func: Callable, params: dict, where: str, skip: int) -> None:
     """Fail early when ``params`` names an argument ``func`` does not take, or omits one it needs.
 
