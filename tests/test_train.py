@@ -175,3 +175,33 @@ def test_fused_optimizer_steps_every_parameter_as_the_unfused_one():
     alg.optimizer.step()
     reference.step()
     assert all(torch.allclose(p, c, atol=1e-6) for p, c in zip(params, copies))
+
+
+@pytest.mark.parametrize("steps,num_envs,p_done", [(24, 64, 0.05), (5, 3, 0.5), (6, 4, 0.0), (4, 5, 1.0)])
+def test_vectorised_trajectory_split_equals_rsl_rls(steps, num_envs, p_done):
+    from rsl_rl.utils import split_and_pad_trajectories as rsl_rl_split
+    from tensordict import TensorDict
+
+    from contact_explicit.rl.storage import split_and_pad_trajectories
+
+    torch.manual_seed(steps * num_envs)
+    dones = (torch.rand(steps, num_envs, 1) < p_done).float()
+    obs = TensorDict({"policy": torch.randn(steps, num_envs, 7), "critic": torch.randn(steps, num_envs, 2, 3)},
+                     batch_size=[steps, num_envs])
+    want, want_masks = rsl_rl_split(obs, dones)
+    got, masks = split_and_pad_trajectories(obs, dones)
+    assert got.batch_size == want.batch_size and torch.equal(masks, want_masks)
+    assert all(torch.equal(got[k], want[k]) for k in ("policy", "critic"))
+    plain = torch.randn(steps, num_envs, 4)
+    assert torch.equal(split_and_pad_trajectories(plain, dones)[0], rsl_rl_split(plain, dones)[0])
+
+
+def test_runner_selects_the_trajectory_split():
+    from rsl_rl.storage import rollout_storage
+
+    from contact_explicit.rl import storage
+
+    for vectorised, want in ((False, storage._RSL_RL_SPLIT), (True, storage.split_and_pad_trajectories)):
+        task = small_task(overrides=(f"agent.vectorised_trajectory_split={str(vectorised).lower()}",))
+        Runner(make_env(task, device="cpu", verbose=False), task.agent, task.name, None, "cpu")
+        assert rollout_storage.split_and_pad_trajectories is want

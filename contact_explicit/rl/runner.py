@@ -14,6 +14,7 @@ import torch
 from rsl_rl.runners import OnPolicyRunner
 
 from contact_explicit.rl.agent_cfg import AgentCfg
+from contact_explicit.rl.storage import use_trajectory_split
 from contact_explicit.utils.config import ConfigError, resolve_callable
 
 
@@ -53,6 +54,7 @@ class Runner(OnPolicyRunner):
         self.task_dict = task_dict
         self.max_iterations_hint = agent.max_iterations
         torch.set_float32_matmul_precision(agent.float32_matmul_precision)
+        use_trajectory_split(vectorised=agent.vectorised_trajectory_split)
         try:
             super().__init__(env, build_train_cfg(agent), log_dir=log_dir, device=device)
         except TypeError as err:
