@@ -244,12 +244,11 @@ def test_range_curriculum_starts_with_a_short_lift_and_follows_the_goals_reached
         env.common_step_counter += steps
         return float(term(env, torch.ones(4, dtype=torch.bool)))
 
-    assert episodes_end(5.0) == pytest.approx(0.1)                # >= 3 goals per episode: wider
+    assert episodes_end(5.0) == pytest.approx(0.1)                # every episode reaches 3 goals: wider
     d, angle = _bank_offsets(cmd)
     assert (d[:, 1].abs() <= 0.015 + 1e-6).all() and (d[:, 2] <= 0.07 + 1e-6).all() and d[:, 1].abs().max() > 0.014
     assert episodes_end(1.0, steps=10) == pytest.approx(0.1)      # no decision before the interval is up
-    assert episodes_end(1.0) == pytest.approx(0.1)                # 1 goal per episode: between the thresholds
-    assert episodes_end(0.0) == pytest.approx(0.0)                # < 0.5 goals: narrower, not below start
+    assert episodes_end(1.0) == pytest.approx(0.0)                # none reaches 3 goals: narrower, not below start
     assert episodes_end(0.0) == pytest.approx(0.0)
     for _ in range(12):
         scale = episodes_end(4.0)
@@ -397,9 +396,34 @@ def test_range_curriculum_rejects_bad_settings():
         make_env(small_task("Quadruped-Velocity", 2, overrides=(
             "env.curriculum={ranges: {func: PoseRangeCurriculum, params: {command_name: base_velocity}}}",)),
             device="cpu", verbose=False)
-    with pytest.raises(ConfigError, match="demote_goals <= promote_goals"):
+    with pytest.raises(ConfigError, match="0 <= demote_share <= promote_share <= 1"):
         make_env(small_task("Humanoid-Bimanual", 2, overrides=(
-            "env.curriculum.repose_ranges.params.demote_goals=5.0",)), device="cpu", verbose=False)
+            "env.curriculum.repose_ranges.params.demote_share=0.8",)), device="cpu", verbose=False)
+
+
+@pytest.mark.parametrize("goals,tasks,scale", [
+    ([3, 3, 0, 0], [0, 0, 0, 0], 0.4),       # half the repose episodes reach 3 goals: wider
+    ([100, 0, 0, 0], [0, 0, 0, 0], 0.3),     # one streaky env lifts a mean (25), not the share: kept
+    ([2, 2, 2, 0], [0, 0, 0, 0], 0.2),       # none reaches 3: narrower
+    ([0, 0, 5, 5], [0, 0, 1, 1], 0.2),       # only reorient episodes succeed: they do not count
+    ([0, 0, 0, 0], None, 0.3),               # no episode ended: kept
+])
+def test_range_curriculum_decides_on_the_share_of_successful_episodes(goals, tasks, scale):
+    env = make_env(small_task("Humanoid-Bimanual", 4), device="cpu", verbose=False)
+    env.reset()
+    term = env.curriculum_manager.terms["repose_ranges"]
+    cmd = env.command_manager.get("object_pose")
+    cmd.set_range_scale(0.3)
+    cmd.metrics["pose_goals_reached"][:] = torch.tensor(goals, dtype=torch.float32)
+    ended = torch.zeros(4, dtype=torch.bool)
+    if tasks is not None:
+        cmd.task[:] = torch.tensor(tasks)
+        ended[:] = True
+    term(env, ended)                                   # episodes end, no decision yet
+    assert float(cmd.range_scale) == pytest.approx(0.3)
+    env.common_step_counter += term.params.interval
+    term(env, torch.zeros(4, dtype=torch.bool))        # the decision
+    assert float(cmd.range_scale) == pytest.approx(scale)
 
 
 def test_video_markers_show_the_hands_goals_and_the_target_pose(bimanual_env):

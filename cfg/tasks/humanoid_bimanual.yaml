@@ -111,9 +111,11 @@ env:
 
   curriculum:
     # Repose targets start as one short lift of the box as it stands (scale 0: 5 cm up, no turn)
-    # and widen to the ranges above as the policy reaches them; play.py evaluates the full ranges.
+    # and widen to the ranges above while half the repose episodes reach 3 goals (narrower below
+    # a tenth); play.py evaluates the full ranges.
     repose_ranges: {func: PoseRangeCurriculum, params: {command_name: object_pose, start: 0.0, step: 0.1,
-                                                        promote_goals: 3.0, demote_goals: 0.5, interval: 240}}
+                                                        success_goals: 3.0, promote_share: 0.5, demote_share: 0.1,
+                                                        interval: 240}}
 
   events:
     object_friction: {func: randomize_friction, mode: startup, params: {friction_range: [1.5, 2.5], geoms: object}}

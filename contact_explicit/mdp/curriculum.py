@@ -28,10 +28,12 @@ class PoseRangeCurriculum(ManagerTerm):
 
     Training starts with the ranges shrunk to ``start`` about their points nearest the rest pose
     (at 0: every target is a short lift of the box as it stands) and moves the scale by ``step``
-    every ``interval`` env steps: up when the repose episodes that ended meanwhile reached at
-    least ``promote_goals`` pose goals on average, down when they reached fewer than
-    ``demote_goals``. The decision is made on the device (no host sync in the step). The scale
-    is saved in checkpoints and restored on resume. Play and evaluation drop curricula
+    every ``interval`` env steps: up when at least ``promote_share`` of the repose episodes that
+    ended meanwhile reached ``success_goals`` pose goals, down when fewer than ``demote_share``
+    did. A share of episodes, not a mean of goals: with nearly equal targets (a small scale) an
+    env that holds the box near them reaches a goal every step, and a few such envs would lift
+    the mean of all. The decision is made on the device (no host sync in the step). The scale is
+    saved in checkpoints and restored on resume. Play and evaluation drop curricula
     (``play.py``), so they see the task's full ranges.
     """
 
@@ -43,9 +45,11 @@ class PoseRangeCurriculum(ManagerTerm):
         """Range scale at the start of training (also the lowest it goes)."""
         step: float = 0.1
         """Change of the scale per decision."""
-        promote_goals: float = 3.0
-        """Mean pose goals per ended repose episode at or above which the ranges grow ..."""
-        demote_goals: float = 0.5
+        success_goals: float = 3.0
+        """Pose goals an ended repose episode must reach to count as a success."""
+        promote_share: float = 0.5
+        """Share of successful episodes at or above which the ranges grow ..."""
+        demote_share: float = 0.1
         """... and below which they shrink."""
         interval: int = 240
         """Env steps between decisions."""
@@ -56,12 +60,13 @@ class PoseRangeCurriculum(ManagerTerm):
         cmd = env.command_manager.get(p.command_name)
         if not hasattr(cmd, "set_range_scale"):
             raise ConfigError(f"{name}.params.command_name: command '{p.command_name}' has no repose ranges to scale")
-        if not (0.0 <= p.start <= 1.0 and p.step > 0 and p.demote_goals <= p.promote_goals and p.interval > 0):
-            raise ConfigError(f"{name}.params: need 0 <= start <= 1, step > 0, demote_goals <= promote_goals and "
-                              f"interval > 0; got {p}")
+        if not (0.0 <= p.start <= 1.0 and p.step > 0 and 0.0 <= p.demote_share <= p.promote_share <= 1.0
+                and p.interval > 0):
+            raise ConfigError(f"{name}.params: need 0 <= start <= 1, step > 0, 0 <= demote_share <= promote_share <= 1 "
+                              f"and interval > 0; got {p}")
         self.command = cmd
         cmd.set_range_scale(p.start)
-        self._goals = torch.zeros((), device=self.device)
+        self._successes = torch.zeros((), device=self.device)
         self._episodes = torch.zeros((), device=self.device)
         self._last_decision = env.common_step_counter
 
@@ -76,18 +81,18 @@ class PoseRangeCurriculum(ManagerTerm):
     def __call__(self, env: "ManagerBasedRlEnv", env_mask: torch.Tensor) -> torch.Tensor:
         p, cmd = self.params, self.command
         ended = env_mask & (cmd.task == 0)
-        self._goals += (cmd.metrics["pose_goals_reached"] * ended).sum()
+        self._successes += (ended & (cmd.metrics["pose_goals_reached"] >= p.success_goals)).sum()
         self._episodes += ended.sum()
         if env.common_step_counter - self._last_decision >= p.interval:
             self._last_decision = env.common_step_counter
             seen = self._episodes > 0                      # no episode ended: keep the scale
-            mean = self._goals / self._episodes.clamp(min=1.0)
+            share = self._successes / self._episodes.clamp(min=1.0)
             scale = cmd.range_scale
             wider = (scale + p.step).clamp(max=1.0)
             narrower = (scale - p.step).clamp(min=p.start)
-            scale = torch.where(seen & (mean >= p.promote_goals), wider,
-                                torch.where(seen & (mean < p.demote_goals), narrower, scale))
+            scale = torch.where(seen & (share >= p.promote_share), wider,
+                                torch.where(seen & (share < p.demote_share), narrower, scale))
             cmd.set_range_scale(scale)
-            self._goals.zero_()
+            self._successes.zero_()
             self._episodes.zero_()
         return cmd.range_scale
