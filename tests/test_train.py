@@ -205,3 +205,18 @@ def test_runner_selects_the_trajectory_split():
         task = small_task(overrides=(f"agent.vectorised_trajectory_split={str(vectorised).lower()}",))
         Runner(make_env(task, device="cpu", verbose=False), task.agent, task.name, None, "cpu")
         assert rollout_storage.split_and_pad_trajectories is want
+
+
+def test_training_with_the_vectorised_split_matches_rsl_rls_exactly():
+    # Same seed, same rollouts: the two splits feed identical mini-batches to the update, so the
+    # trained networks agree bit for bit (episodes end within the rollout: 8 steps of 0.1 s episodes).
+    def trained(vectorised: bool) -> list[torch.Tensor]:
+        torch.manual_seed(0)
+        task = small_task(overrides=(f"agent.vectorised_trajectory_split={str(vectorised).lower()}",
+                                     "agent.num_steps_per_env=8", "env.episode_length_s=0.1"))
+        runner = Runner(make_env(task, device="cpu", verbose=False), task.agent, task.name, None, "cpu")
+        runner.learn(2)
+        return [p.detach().clone() for p in [*runner.alg.actor.parameters(), *runner.alg.critic.parameters()]]
+
+    ours, theirs = trained(True), trained(False)
+    assert all(torch.equal(a, b) for a, b in zip(ours, theirs))
