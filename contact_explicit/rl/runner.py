@@ -53,6 +53,8 @@ class Runner(OnPolicyRunner):
         self.task_name = task_name
         self.task_dict = task_dict
         self.max_iterations_hint = agent.max_iterations
+        self.loaded_infos: dict = {}
+        """The ``infos`` of the last checkpoint loaded (task, sizes, training config, curricula)."""
         torch.set_float32_matmul_precision(agent.float32_matmul_precision)
         use_trajectory_split(vectorised=agent.vectorised_trajectory_split)
         try:
@@ -157,7 +159,6 @@ class Runner(OnPolicyRunner):
                   "the optimizer afresh")
         loaded = super().load(path, load_cfg, strict, map_location=map_location or self.device)
         self.loaded_infos = infos
-        """The loaded checkpoint's ``infos`` (task, sizes, training config, curricula)."""
         # Curricula continue where they were (play and evaluation have none: nothing to restore).
         if "curriculum" in infos and self.env.curriculum_manager.terms:
             skipped = self.env.curriculum_manager.load_state_dict(infos["curriculum"])
