@@ -135,11 +135,16 @@ def test_repose_goal_advances_within_threshold(bimanual_env):
     cmd.target_pos.copy_(obj.pos_w)
     cmd.target_quat.copy_(obj.quat_w)
     cmd.target_pos[0, 2] += 0.2                        # env 0 is far from its target
+    # Both hands touch the box, except in env 3 (one hand off): there the box is not held.
+    found = env.sim.sensordata[:, env.robot._ee_found]
+    env.sim.sensordata[:, env.robot._ee_found] = torch.tensor([[1.0, 1.0]] * 3 + [[1.0, 0.0]])
     nxt = cmd.next_target_pos.clone()
     env.command_manager.compute(env.step_dt)
-    assert cmd.goal_reached.tolist() == [0.0, 1.0, 1.0, 1.0]
-    assert torch.equal(cmd.target_pos[1:], nxt[1:])    # the next target became current
-    assert not torch.equal(cmd.next_target_pos[1:], nxt[1:])
+    env.sim.sensordata[:, env.robot._ee_found] = found
+    assert cmd.goal_reached.tolist() == [0.0, 1.0, 1.0, 0.0]
+    assert torch.equal(cmd.target_pos[1:3], nxt[1:3])  # the next target became current
+    assert not torch.equal(cmd.next_target_pos[1:3], nxt[1:3])
+    assert torch.equal(cmd.target_pos[3], obj.pos_w[3]) # env 3 keeps its target
 
 
 def test_reorient_turns_by_the_angle_per_hold_from_the_objects_heading(bimanual_env):

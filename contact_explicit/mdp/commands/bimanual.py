@@ -5,7 +5,7 @@ Two tasks, drawn per environment:
 * ``repose``: after an approach command (hands in the air, reaching for the object), both hands
   hold two opposite faces for the rest of the episode while the object tracks target poses in
   the air; a new target is drawn whenever the object is within ``pos_threshold`` and
-  ``rot_threshold`` of the current one.
+  ``rot_threshold`` of the current one while both hands touch it.
 * ``reorient``: the hands alternate between a detach command and a hold command. Each hold
   command asks for the object to turn ``reorient_angle`` about the vertical, on the table, from
   the heading it has when the hold begins (the plan is re-anchored on the object, so one missed
@@ -95,6 +95,9 @@ class BimanualObjectCommand(ContactGoalBase):
         a curriculum, mdp.PoseRangeCurriculum, grows it during training)."""
         advance_requires_contact: bool = True
         """Contact commands advance only when the hands' contacts equal I_1."""
+        goal_requires_contact: bool = True
+        """A repose goal counts only while both hands touch the object: a box pushed onto an edge
+        by one hand rises ~2 cm, within the first targets of the curriculum, without being held."""
         max_overdue_s: float = 2.0
         """A contact command overdue this long advances anyway (no bonus)."""
 
@@ -289,9 +292,8 @@ class BimanualObjectCommand(ContactGoalBase):
         # Contact commands: advance when the time is up and the rule holds.
         self.time_left_contact.sub_(dt)
         due = self.time_left_contact <= 0.0
-        ok = due
-        if p.advance_requires_contact:
-            ok = ok & (self.env.robot.ee_contact == self.indicator).all(dim=1)
+        contact_ok = (self.env.robot.ee_contact == self.indicator).all(dim=1)
+        ok = due & contact_ok if p.advance_requires_contact else due
         # A reorient hold ends only once the turn is done.
         ok = ok & (is_repose | ~holding | pose_ok)
         forced = due & (self.overdue >= p.max_overdue_s)
@@ -299,7 +301,8 @@ class BimanualObjectCommand(ContactGoalBase):
         self.overdue.copy_(torch.where(due & ~advance, self.overdue + dt, torch.zeros_like(self.overdue)))
 
         # Pose goals: repose moves on whenever reached; reorient when its hold command ends.
-        reached = torch.where(is_repose, pose_ok & holding, ok & holding)
+        held = holding & contact_ok if p.goal_requires_contact else holding
+        reached = torch.where(is_repose, pose_ok & held, ok & holding)
         self.goal_reached.copy_(reached.float())
         self.metrics["goals_reached"] += self.goal_reached
         self.metrics["pose_goals_reached"] += self.goal_reached
