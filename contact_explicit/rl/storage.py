@@ -3,7 +3,8 @@
 rsl-rl's recurrent mini-batch generator cuts the rollout at every done into trajectories and pads
 them to the rollout length, once per PPO update. Its own version does that with ``torch.split``
 into one tensor per trajectory and ``pad_sequence``: a Python loop over ~10 k trajectories at
-8192 envs, about 0.19 s of every 0.6 s update on an H100 (docs/benchmarks.md). This one computes
+8192 envs, the likely bulk of the ~0.19 s of each 0.6 s update that an H100 spends outside the
+gradient steps (inferred from timings, docs/benchmarks.md; not profiled). This one computes
 each step's trajectory and time index with a cumulative sum and scatters all steps at once; the
 outputs are identical (tests/test_train.py compares them).
 """
