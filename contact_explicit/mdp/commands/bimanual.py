@@ -148,7 +148,6 @@ class BimanualObjectCommand(ContactGoalBase):
         """0 = repose, 1 = reorient, (num_envs,)."""
         self.row = torch.zeros(N, dtype=torch.long, device=dev)
         """Contact-command counter since reset, (num_envs,)."""
-        self.overdue = torch.zeros(N, device=dev)
         self.turns = torch.zeros(N, device=dev)
         """Reorient: number of turns asked so far (hold commands begun), (num_envs,)."""
         # Reorient constants: rest orientation (inverse), turn steps ahead, the first turn from rest.
@@ -292,13 +291,11 @@ class BimanualObjectCommand(ContactGoalBase):
         # Contact commands: advance when the time is up and the rule holds.
         self.time_left_contact.sub_(dt)
         due = self.time_left_contact <= 0.0
-        contact_ok = (self.env.robot.ee_contact == self.indicator).all(dim=1)
+        contact_ok = self._contacts_match_plan()
         ok = due & contact_ok if p.advance_requires_contact else due
         # A reorient hold ends only once the turn is done.
         ok = ok & (is_repose | ~holding | pose_ok)
-        forced = due & (self.overdue >= p.max_overdue_s)
-        advance = ok | forced
-        self.overdue.copy_(torch.where(due & ~advance, self.overdue + dt, torch.zeros_like(self.overdue)))
+        advance = self._advance(due, ok, dt, p.max_overdue_s)
 
         # Pose goals: repose moves on whenever reached; reorient when its hold command ends.
         held = holding & contact_ok if p.goal_requires_contact else holding

@@ -96,9 +96,22 @@ class ContactGoalBase(CommandTerm):
         """Time left s in the current contact command (s), (num_envs,); negative while overdue."""
         self.goal_reached = torch.zeros(N, device=dev)
         """1 where a goal was reached (the plan advanced by its rule) this step, (num_envs,)."""
+        self.overdue = torch.zeros(N, device=dev)
+        """Time the current contact command has been due without advancing (s), (num_envs,)."""
         self.metrics = {k: torch.zeros(N, device=dev) for k in
                         ("contact_location_error", "hamming_distance", "goals_reached")}
         self._loc_count = torch.zeros(N, device=dev)
+
+    def _contacts_match_plan(self) -> torch.Tensor:
+        """Whether every end-effector's actual contact equals I_1, (num_envs,) bool."""
+        return (self.env.robot.ee_contact == self.indicator).all(dim=1)
+
+    def _advance(self, due: torch.Tensor, ok: torch.Tensor, dt: float, max_overdue_s: float) -> torch.Tensor:
+        """Contact commands that move on, (num_envs,) bool: those whose rule ``ok`` holds, and those
+        due for ``max_overdue_s`` without it (no goal); the others that are due count overdue time."""
+        advance = ok | (due & (self.overdue >= max_overdue_s))
+        self.overdue.copy_(torch.where(due & ~advance, self.overdue + dt, torch.zeros_like(self.overdue)))
+        return advance
 
     def _draw_duration(self, mask: torch.Tensor, rng: tuple[float, float]) -> None:
         lo, hi = rng
@@ -258,7 +271,6 @@ class ContactGoalCommand(ContactGoalBase):
         # Plan progress.
         self.row = torch.zeros(N, dtype=torch.long, device=dev)
         """Absolute plan row n, (num_envs,)."""
-        self.overdue = torch.zeros(N, device=dev)
         self.delta = p.delta
         self._init_goal_buffers(E)
         all_envs = torch.ones(N, dtype=torch.bool, device=dev)
@@ -326,22 +338,19 @@ class ContactGoalCommand(ContactGoalBase):
     def compute(self, dt: float) -> None:
         p = self.params
         robot = self.env.robot
-        contact = robot.ee_contact
         self._update_metrics()
         self._steps += 1
         self.time_left_contact.sub_(dt)
         due = self.time_left_contact <= 0.0
         ok = due.clone()
         if p.advance_requires_contact:
-            ok &= (contact == self.indicator).all(dim=1)
+            ok &= self._contacts_match_plan()
         if p.progress_threshold is not None:
             centre = self.location[..., :2].mean(dim=1)
             ok &= (robot.root_pos_w[:, :2] - centre).norm(dim=1) < p.progress_threshold
-        forced = due & (self.overdue >= p.max_overdue_s)
-        advance = ok | forced
+        advance = self._advance(due, ok, dt, p.max_overdue_s)
         self.goal_reached.copy_(ok.float())
         self.metrics["goals_reached"] += self.goal_reached
-        self.overdue.copy_(torch.where(due & ~advance, self.overdue + dt, torch.zeros_like(self.overdue)))
         self.row += advance.long()
         self._draw_duration(advance, p.command_duration)
         if p.switch_gait:
