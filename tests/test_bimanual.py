@@ -175,6 +175,51 @@ def test_reorient_turns_by_the_angle_per_hold_from_the_objects_heading(bimanual_
     assert torch.allclose(cmd.target_pos, obj.default_pos.expand(4, 3))
 
 
+def test_reorient_regrasps_so_each_hand_keeps_to_its_side(bimanual_env):
+    env = bimanual_env
+    env.reset()
+    cmd = env.command_manager.get("object_pose")
+    obj = env.objects["object"]
+    # Four holds ending with the box turned 0, 45, 90 and 135 degrees, the turn done and both hands on it.
+    heading = torch.tensor([0.0, 1.0, 2.0, 3.0]) * math.pi / 4
+    zero = torch.zeros(4)
+    turned = quat_mul(obj.default_quat.expand(4, 4), quat_from_euler_xyz(zero, zero, heading))
+    obj.write_state(torch.ones(4, dtype=torch.bool), obj.default_pos.expand(4, 3), turned)
+    env.sim.forward()
+    cmd.task.fill_(1)
+    cmd.row.fill_(1)
+    cmd.grasp_yaw.zero_()
+    cmd._refresh()
+    assert cmd.indicator.all()
+    cmd.target_pos.copy_(obj.pos_w)
+    cmd.target_quat.copy_(obj.quat_w)
+    cmd.time_left_contact.fill_(0.0)
+    found = env.sim.sensordata[:, env.robot._ee_found].clone()
+    env.sim.sensordata[:, env.robot._ee_found] = 1.0
+    env.command_manager.compute(env.step_dt)
+    env.sim.sensordata[:, env.robot._ee_found] = found
+    assert not cmd.indicator.any()                     # detach: the hands go to their new points
+    # The square box maps onto itself every 90 degrees: the points turn by the multiple of 90
+    # degrees nearest the middle of the next turn, so they straddle the nominal ones over it.
+    assert torch.allclose(cmd.grasp_yaw, torch.tensor([0.0, 1.0, 1.0, 2.0]) * math.pi / 2)
+    rel = cmd.location - obj.pos_w[:, None, :]        # (envs, hands, 3)
+    assert (rel[:, 0, 1] > 0.09).all() and (rel[:, 1, 1] < -0.09).all(), rel
+    assert torch.allclose(rel.norm(dim=-1), torch.full((4, 2), math.hypot(0.05, 0.14)), atol=1e-5)
+    # Without the regrasp the left hand's point would face the robot after a 90 degree turn.
+    cmd.params.reorient_regrasp = False
+    try:
+        assert float(cmd._grasp_yaw_for(heading)[2]) == 0.0
+    finally:
+        cmd.params.reorient_regrasp = True
+
+
+def test_shapes_yaw_symmetry():
+    assert ObjectCfg(shape="cuboid", size=[0.2, 0.2, 0.23]).yaw_symmetry == pytest.approx(math.pi / 2)
+    assert ObjectCfg(shape="cuboid", size=[0.3, 0.2, 0.23]).yaw_symmetry == pytest.approx(math.pi)
+    assert ObjectCfg(shape="cylinder", size=[0.1, 0.2]).yaw_symmetry == 0.0
+    assert ObjectCfg(shape="sphere", size=[0.1]).yaw_symmetry == 0.0
+
+
 def test_object_drop_terminates(bimanual_env):
     env = bimanual_env
     env.reset()

@@ -9,6 +9,7 @@ needs its trimesh.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import mujoco
@@ -64,6 +65,14 @@ class ObjectCfg:
         if self.shape == "cylinder":
             return [self.size[0], self.size[0], self.size[1] / 2]
         return [self.size[0]] * 3
+
+    @property
+    def yaw_symmetry(self) -> float:
+        """Smallest turn about the vertical that maps the upright shape onto itself (rad); 0 when
+        any turn does (cylinder, sphere)."""
+        if self.shape == "cuboid":
+            return math.pi / 2 if self.size[0] == self.size[1] else math.pi
+        return 0.0
 
     @property
     def half_height(self) -> float:

@@ -10,7 +10,9 @@ Two tasks, drawn per environment:
   command asks for the object to turn ``reorient_angle`` about the vertical, on the table, from
   the heading it has when the hold begins (the plan is re-anchored on the object, so one missed
   turn does not leave every later target further out of reach); the plan moves on to detach once
-  that pose is reached (or the plan is overdue).
+  that pose is reached (or the plan is overdue). Before each hold the hands regrasp: the contact
+  points move to the faces that the shape's yaw symmetry puts where the nominal ones are, so that
+  turn after turn each hand keeps to its own side of the object.
 
 Contact locations are fixed points in the object frame, so they move with the object: a point
 ``contact_offset`` outside the surface (trimesh, any shape), pushed out along the normal to where
@@ -84,6 +86,12 @@ class BimanualObjectCommand(ContactGoalBase):
         """Repose target roll, pitch, yaw from the rest orientation (rad)."""
         reorient_angle: float = math.pi / 4
         """Yaw turn asked by each reorient hold command (rad)."""
+        reorient_regrasp: bool = True
+        """Before each reorient hold, turn the contact points about the object's vertical by a
+        multiple of the shape's yaw symmetry (``ObjectCfg.yaw_symmetry``; any angle for a cylinder
+        or sphere) so that they straddle the nominal points over the coming turn. False keeps them
+        fixed in the object frame: after two 45 degree turns of the box they would face towards
+        and away from the robot, and after four each hand would have to reach the other's side."""
         pos_threshold: float = 0.05
         """A pose goal is reached within this position error (m) ..."""
         rot_threshold: float = 0.2
@@ -150,6 +158,10 @@ class BimanualObjectCommand(ContactGoalBase):
         """Contact-command counter since reset, (num_envs,)."""
         self.turns = torch.zeros(N, device=dev)
         """Reorient: number of turns asked so far (hold commands begun), (num_envs,)."""
+        self.grasp_yaw = torch.zeros(N, device=dev)
+        """Turn of the contact points about the object's vertical, object frame (rad), (num_envs,):
+        0 for repose; chosen per reorient cycle (see ``Params.reorient_regrasp``)."""
+        self._yaw_symmetry = self.object.cfg.yaw_symmetry
         # Reorient constants: rest orientation (inverse), turn steps ahead, the first turn from rest.
         rest_quat = self.object.default_quat.expand(N, 4)
         self._zero_heading = torch.zeros(N, device=dev)
@@ -230,6 +242,15 @@ class BimanualObjectCommand(ContactGoalBase):
         """The object's turn about the vertical from its rest orientation (rad), (num_envs,)."""
         return yaw_from_quat(quat_mul(self._rest_quat_inv, self.object.quat_w))
 
+    def _grasp_yaw_for(self, heading: torch.Tensor) -> torch.Tensor:
+        """Contact-point turn (num_envs,) for a hold that starts at ``heading`` (num_envs,): the
+        middle of the coming turn, rounded to the shape's yaw symmetry (none: 0)."""
+        if not self.params.reorient_regrasp:
+            return torch.zeros_like(heading)
+        middle = heading + 0.5 * self.params.reorient_angle
+        sym = self._yaw_symmetry
+        return middle if sym == 0.0 else sym * torch.round(middle / sym)
+
     def _set_targets(self, mask: torch.Tensor, pos, quat, next_pos, next_quat) -> None:
         m = mask[:, None]
         self.target_pos.copy_(torch.where(m, pos, self.target_pos))
@@ -271,6 +292,10 @@ class BimanualObjectCommand(ContactGoalBase):
 
     def _refresh(self) -> None:
         local = self.local_contacts[self.task]                    # (N, E, 3)
+        # The regrasp turn about the object's z axis (vertical at rest): R_z(-grasp_yaw) local.
+        c, s = self.grasp_yaw.cos()[:, None], self.grasp_yaw.sin()[:, None]
+        x, y = local[..., 0], local[..., 1]
+        local = torch.stack([c * x + s * y, c * y - s * x, local[..., 2]], dim=-1)
         q = self.object.quat_w[:, None, :].expand(-1, local.shape[1], -1)
         world = self.object.pos_w[:, None, :] + quat_apply(q, local)
         self.location.copy_(world)
@@ -306,6 +331,9 @@ class BimanualObjectCommand(ContactGoalBase):
         # Reorient asks for the next turn when a detach command ends and a hold begins.
         starts_hold = advance & ~is_repose & ~holding
         self.turns += starts_hold.float()
+        # ... and regrasps when a hold ends: the detach command's reach targets the new points.
+        ends_hold = advance & ~is_repose & holding
+        self.grasp_yaw.copy_(torch.where(ends_hold, self._grasp_yaw_for(self.heading), self.grasp_yaw))
         self._advance_repose(is_repose & reached)
         self._plan_turn(starts_hold)
         self.row += advance.long()
@@ -319,6 +347,9 @@ class BimanualObjectCommand(ContactGoalBase):
         self.row.masked_fill_(env_mask, 0)
         self.overdue.masked_fill_(env_mask, 0.0)
         self.turns.masked_fill_(env_mask, 0.0)
+        # The object is reset to its rest pose (heading 0) with the robot.
+        first_grasp = self._grasp_yaw_for(self._zero_heading) * (self.task == 1)
+        self.grasp_yaw.copy_(torch.where(env_mask, first_grasp, self.grasp_yaw))
         # Repose: two targets from the bank. Reorient: the rest pose until the first hold, then one
         # turn from rest (the object is reset to its rest pose with the robot).
         rest_pos, rest_quat = self._rest()
