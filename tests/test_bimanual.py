@@ -61,10 +61,27 @@ def test_box_face_points_for_the_hands(bimanual_env):
     pts = contact_locations(ObjectCfg(), np.zeros((2, 3)), np.array([[0, 1, 0], [0, -1, 0]]), 0.005)
     assert np.allclose(pts, [[0, 0.105, 0], [0, -0.105, 0]], atol=1e-9)
     # The command's locations are where the hands' sites (sphere centres, r 0.035) are when the
-    # hands touch those points: repose on the faces' centres, reorient 5 cm off-centre.
+    # hands touch those points: repose on the faces' centres, reorient 6.5 cm towards the robot.
     local = bimanual_env.command_manager.get("object_pose").local_contacts
     assert torch.allclose(local[0], torch.tensor([[0.0, 0.14, 0.0], [0.0, -0.14, 0.0]]), atol=1e-6)
-    assert torch.allclose(local[1], torch.tensor([[-0.05, 0.14, 0.0], [0.05, -0.14, 0.0]]), atol=1e-6)
+    assert torch.allclose(local[1], torch.tensor([[-0.065, 0.14, 0.0], [-0.065, -0.14, 0.0]]), atol=1e-6)
+
+
+def test_the_arms_reach_the_reorient_points_over_a_whole_turn():
+    # With the regrasp a hold turns the box's faces from 0 to 45 degrees or from -45 to 0 against
+    # the nominal (hand) sides: both hands must reach their points over that whole range. (From the
+    # faces' centres, or 5 cm off-centre the other way, the forward hand falls 4-12 cm short at 45.)
+    hands = ScriptedHands("Humanoid-Bimanual-Reorient")
+    cmd = hands.env.command_manager.get("object_pose")
+    local = cmd.local_contacts[1].double().numpy()
+    for rel in np.radians(np.arange(-45.0, 46.0, 15.0)):
+        c, s = math.cos(rel), math.sin(rel)
+        for e, (site, chain) in enumerate(zip(hands.env.robot.ee_site_ids, arm_chains(hands.env))):
+            x, y, z = local[e]
+            data = mujoco.MjData(hands.mjm)
+            data.qpos[:] = hands.data.qpos
+            err = site_ik(hands.mjm, data, site, chain, hands.rest + np.array([c * x - s * y, s * x + c * y, z]))
+            assert err < 0.002, (math.degrees(rel), e, err)
 
 
 def test_bad_objects_are_rejected():
@@ -203,8 +220,8 @@ def test_reorient_regrasps_so_each_hand_keeps_to_its_side(bimanual_env):
     # degrees nearest the middle of the next turn, so they straddle the nominal ones over it.
     assert torch.allclose(cmd.grasp_yaw, torch.tensor([0.0, 1.0, 1.0, 2.0]) * math.pi / 2)
     rel = cmd.location - obj.pos_w[:, None, :]        # (envs, hands, 3)
-    assert (rel[:, 0, 1] > 0.09).all() and (rel[:, 1, 1] < -0.09).all(), rel
-    assert torch.allclose(rel.norm(dim=-1), torch.full((4, 2), math.hypot(0.05, 0.14)), atol=1e-5)
+    assert (rel[:, 0, 1] > 0.05).all() and (rel[:, 1, 1] < -0.05).all(), rel
+    assert torch.allclose(rel.norm(dim=-1), torch.full((4, 2), math.hypot(0.065, 0.14)), atol=1e-5)
     # Without the regrasp the left hand's point would face the robot after a 90 degree turn.
     cmd.params.reorient_regrasp = False
     try:

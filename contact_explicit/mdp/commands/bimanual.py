@@ -75,9 +75,12 @@ class BimanualObjectCommand(ContactGoalBase):
             HandContactCfg(direction=[0.0, 1.0, 0.0]), HandContactCfg(direction=[0.0, -1.0, 0.0])])
         """Per hand (robot end-effector order): contact ray for repose (two opposite faces)."""
         reorient_contacts: list[HandContactCfg] = field(default_factory=lambda: [
-            HandContactCfg(origin=[-0.05, 0.0, 0.0], direction=[0.0, 1.0, 0.0]),
-            HandContactCfg(origin=[0.05, 0.0, 0.0], direction=[0.0, -1.0, 0.0])])
-        """Per hand: contact ray for reorient (off-centre on opposite faces, to apply a yaw couple)."""
+            HandContactCfg(origin=[-0.065, 0.0, 0.0], direction=[0.0, 1.0, 0.0]),
+            HandContactCfg(origin=[-0.065, 0.0, 0.0], direction=[0.0, -1.0, 0.0])])
+        """Per hand: contact ray for reorient. Opposite faces, both 6.5 cm towards the robot: a
+        45 degree turn carries one hand's point forward, and from the faces' centres the arms would
+        fall 4-5 cm short of it (tests/test_bimanual.py checks the reach by IK); the hands turn
+        the box by friction, moving in opposite directions."""
         pos_range: dict[str, tuple[float, float]] = field(default_factory=lambda: {
             "x": (0.0, 0.1), "y": (-0.15, 0.15), "z": (0.05, 0.25)})
         """Repose target position offsets from the rest position (m)."""
