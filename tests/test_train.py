@@ -207,6 +207,22 @@ def test_runner_selects_the_trajectory_split():
         assert rollout_storage.split_and_pad_trajectories is want
 
 
+def test_split_benchmark_reports_identical_outputs(capsys):
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+    import trajectory_split
+
+    assert trajectory_split.main(["--num_envs", "64", "--steps", "8", "--episode_steps", "3", "--reps", "1",
+                                  "--device", "cpu"]) == 0
+    out = capsys.readouterr().out
+    assert "outputs identical: True" in out and "ms per call" in out
+    with pytest.raises(SystemExit):
+        trajectory_split.main(["--obs_dims", "48,x", "--device", "cpu"])
+    assert "--obs_dims must be comma-separated integers, got '48,x'" in capsys.readouterr().err
+
+
 def test_training_with_the_vectorised_split_matches_rsl_rls_exactly():
     # Same seed, same rollouts: the two splits feed identical mini-batches to the update, so the
     # trained networks agree bit for bit (episodes end within the rollout: 8 steps of 0.1 s episodes).
