@@ -1,7 +1,8 @@
 #!/bin/bash
 # Train several tasks at once on one GPU (the processes share it by time slicing, which fills the
 # gaps each leaves) for a wall-clock budget, and pack the results for the device tool's return
-# folder, which takes at most 8 files: one full checkpoint per task plus one logs.tar.gz.
+# folder, which takes at most 8 files: per task one full checkpoint and its slim copy (networks
+# only, to carry to a fresh machine, see docs/experiments.md), plus one logs.tar.gz.
 #
 #   bash benchmarks/gpu_jobs.sh SECONDS "TASK NUM_ENVS [key=value ...]" ["TASK NUM_ENVS ..." ...]
 #
@@ -36,6 +37,9 @@ for TASK in "${TASKS[@]}"; do
   echo "== $TASK"; tail -8 "$STATE/job_$TASK.txt"
   if [ -f "$RUN/$TASK.pt" ]; then
     mv "$RUN/$TASK.pt" "$STATE/$TASK.pt" && cp "$STATE/$TASK.pt" "$OUT/$TASK.pt"
+    # The networks alone (a third of the size): small enough to carry to a fresh machine.
+    python -c "import sys; from contact_explicit.rl.runner import save_slim_checkpoint as s; s(*sys.argv[1:])" \
+      "$STATE/$TASK.pt" "$OUT/$TASK.slim.pt"
   fi
 done
 # Logs of every job (progress lines, tensorboard events) in one file.
