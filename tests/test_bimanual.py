@@ -397,16 +397,18 @@ def test_site_ik_reaches_a_position_and_an_orientation():
 
 
 def test_scripted_twist_turns_the_box_on_the_table():
-    # Reorient is physically possible: press the side faces off-centre (the reorient contact
-    # points, x = -/+0.05), slide the left hand 12 cm towards the robot and the right hand away,
-    # let go. The box turns the way the task asks (positive yaw; one stroke ~0.35 rad, the task
-    # asks 45 degrees per hold) and stays upright on the table.
+    # Reorient is physically possible from the command's own contact points (both 6.5 cm towards
+    # the robot): press the side faces there, slide the left hand 12 cm towards the robot and the
+    # right hand 12 cm away, let go. Friction turns the box the way the task asks (positive yaw)
+    # by the whole 45 degrees of a hold in one stroke, upright and on the table.
     hands = ScriptedHands("Humanoid-Bimanual")
+    x_left, x_right = hands.env.command_manager.get("object_pose").local_contacts[1, :, 0].tolist()
     for dy, dx, steps in ((0.05, 0.0, 50), (-0.04, 0.0, 50), (-0.04, -0.12, 100), (0.06, -0.12, 50)):
-        hands.move([[-0.05 + dx, 0.1 + dy, 0.0], [0.05 - dx, -(0.1 + dy), 0.0]], steps)
-    assert float(yaw_from_quat(hands.obj.quat_w)[0]) > 0.25
+        hands.move([[x_left + dx, 0.1 + dy, 0.0], [x_right - dx, -(0.1 + dy), 0.0]], steps)
+    assert float(yaw_from_quat(hands.obj.quat_w)[0]) > 0.7
     assert float(mterms.object_tilt(hands.obj.quat_w)[0]) < 0.05
     assert abs(float(hands.obj.pos_w[0, 2]) - hands.rest[2]) < 0.01
+    assert float((hands.obj.pos_w[0, :2] - torch.tensor(hands.rest[:2])).norm()) < 0.1
 
 
 def test_reach_survey_reports_shares_and_rejects_unknown_terms(capsys):
