@@ -4,6 +4,7 @@ calls) as a CSV that is small enough to commit, and a markdown table at chosen i
     python benchmarks/tb_export.py run1/events.* run2/events.* --csv docs/data/run.csv
     python benchmarks/tb_export.py docs/data/run.csv --at 86,172,258 \\
         --columns Train/mean_reward,Metrics/object_pose/object_pos_error
+    python benchmarks/tb_export.py docs/data/run.csv --at 100,200 --window 100   # means of its 1-100, 101-200
 
 Inputs are event files or a CSV this script wrote. Later files win where iterations repeat (a
 resumed run logs its first iteration again).
@@ -13,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import math
 import sys
 from pathlib import Path
 
@@ -48,6 +50,8 @@ def main(argv=None) -> int:
     p.add_argument("--csv", help="write the scalars to this CSV (one row per iteration)")
     p.add_argument("--at", help="comma-separated iterations for a markdown table")
     p.add_argument("--columns", help="comma-separated tags for the table (default: every kept tag)")
+    p.add_argument("--window", type=int, default=1,
+                   help="table rows are means over this many iterations ending at each --at (missing and NaN values skipped)")
     args = p.parse_args(argv)
 
     missing = [x for x in args.inputs if not Path(x).is_file()]
@@ -72,12 +76,21 @@ def main(argv=None) -> int:
         unknown = [c for c in columns if c not in tags]
         if unknown:
             p.error(f"unknown column(s) {unknown}; valid: {', '.join(tags)}")
-        print("| iteration | " + " | ".join(columns) + " |")
+        if args.window < 1:
+            p.error(f"--window must be >= 1, got {args.window}")
+        label = "iteration" if args.window == 1 else f"iterations (mean of {args.window})"
+        print(f"| {label} | " + " | ".join(columns) + " |")
         print("|---:|" + "---:|" * len(columns))
         for it in (int(x) for x in args.at.split(",")):
             if it not in rows:
                 p.error(f"iteration {it} not in the inputs ({min(rows)}..{max(rows)})")
-            print(f"| {it} | " + " | ".join(f"{rows[it][c]:.3f}" if c in rows[it] else "-" for c in columns) + " |")
+            span = [rows[i] for i in range(it - args.window + 1, it + 1) if i in rows]
+            cells = []
+            for c in columns:
+                values = [r[c] for r in span if c in r and not math.isnan(r[c])]
+                cells.append(f"{sum(values) / len(values):.3f}" if values else "-")
+            first = max(min(rows), it - args.window + 1)
+            print(f"| {it if args.window == 1 else f'{first}-{it}'} | " + " | ".join(cells) + " |")
     return 0
 
 

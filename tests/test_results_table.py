@@ -49,13 +49,18 @@ def test_tb_export_merges_resumed_runs_into_a_csv_and_a_table(tmp_path, capsys):
                 w.add_scalar("Train/mean_reward", 10.0 * it + (0.5 if name == "b" else 0.0), it)
                 w.add_scalar("Metrics/object_pose/hamming_distance", 1.0 / (it + 1), it)
                 w.add_scalar("Loss/value_function", 99.0, it)            # not among the kept tags
+                w.add_scalar("Metrics/x/goals", float("nan") if it == 3 else float(it), it)  # NaN: no episode ended
     events = [str(next((tmp_path / n).iterdir())) for n in ("a", "b")]
     csv_path = tmp_path / "run.csv"
     assert tb_export.main([*events, "--csv", str(csv_path)]) == 0
-    assert "5 iterations x 2 scalars" in capsys.readouterr().out
+    assert "5 iterations x 3 scalars" in capsys.readouterr().out
     assert tb_export.main([str(csv_path), "--at", "1,2,4", "--columns", "Train/mean_reward"]) == 0
     rows = [line for line in capsys.readouterr().out.splitlines() if line.startswith("| ") and "iteration" not in line]
     assert rows == ["| 1 | 10.000 |", "| 2 | 20.500 |", "| 4 | 40.500 |"]
+    # Window means over the iterations ending at each row, NaN skipped.
+    assert tb_export.main([str(csv_path), "--at", "2,4", "--window", "2", "--columns", "Train/mean_reward,Metrics/x/goals"]) == 0
+    rows = [line for line in capsys.readouterr().out.splitlines() if line.startswith("| ") and "iteration" not in line]
+    assert rows == ["| 1-2 | 15.250 | 1.500 |", "| 3-4 | 35.500 | 4.000 |"]
     with pytest.raises(SystemExit):
         tb_export.main([str(csv_path), "--at", "1", "--columns", "Loss/value_function"])
     assert "unknown column(s) ['Loss/value_function']" in capsys.readouterr().err
