@@ -12,6 +12,7 @@ from contact_explicit.utils.math import (
     quat_apply_inverse,
     quat_from_euler_xyz,
     quat_mul,
+    rotate_z,
     yaw_from_quat,
 )
 
@@ -49,3 +50,13 @@ def test_euler_yaw_and_angle_error():
     yaw_only = quat_from_euler_xyz(torch.zeros(1), torch.zeros(1), torch.tensor([2.0]))
     assert torch.allclose(yaw_from_quat(yaw_only), torch.tensor([2.0]), atol=1e-6)
     assert torch.allclose(quat_angle_error(torch.tensor([[1.0, 0, 0, 0]]), yaw_only), torch.tensor([2.0]), atol=1e-6)
+
+
+def test_rotate_z_matches_the_quaternion_rotation_about_z():
+    rng = np.random.default_rng(1)
+    v = torch.tensor(rng.normal(size=(5, 3)), dtype=torch.float32)
+    angle = torch.tensor(rng.uniform(-3, 3, size=5), dtype=torch.float32)
+    zero = torch.zeros(5)
+    want = quat_apply(quat_from_euler_xyz(zero, zero, angle), v)
+    assert torch.allclose(rotate_z(v, angle), want, atol=1e-6)
+    assert torch.allclose(rotate_z(v[:, :2], angle), want[:, :2], atol=1e-6)     # planar points too

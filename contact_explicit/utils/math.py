@@ -53,6 +53,13 @@ def yaw_from_quat(q: torch.Tensor) -> torch.Tensor:
     return torch.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
 
 
+def rotate_z(v: torch.Tensor, angle: torch.Tensor) -> torch.Tensor:
+    """v (..., 2) or (..., 3) with its x, y turned by ``angle`` (rad, broadcast to (...,)) about z."""
+    c, s = torch.cos(angle), torch.sin(angle)
+    x, y = v[..., 0], v[..., 1]
+    return torch.cat([torch.stack([c * x - s * y, s * x + c * y], dim=-1), v[..., 2:]], dim=-1)
+
+
 def yaw_quat(q: torch.Tensor) -> torch.Tensor:
     """The pure-yaw part of q, (..., 4)."""
     half = 0.5 * yaw_from_quat(q)

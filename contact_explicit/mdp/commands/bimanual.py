@@ -14,7 +14,7 @@ Two tasks, drawn per environment:
   points move to the faces that the shape's yaw symmetry puts where the nominal ones are, so that
   turn after turn each hand keeps to its own side of the object.
 
-Contact locations are fixed points in the object frame, so they move with the object: a point
+Contact locations are points in the object frame (between regrasps), so they move with the object: a point
 ``contact_offset`` outside the surface (trimesh, any shape), pushed out along the normal to where
 the hand's site is when the hand touches it (``ee_site_offset``). Target poses are
 relative to the object's rest pose: positions offset in the world frame from the rest position,
@@ -34,7 +34,7 @@ from contact_explicit.mdp.events import range_bounds
 from contact_explicit.sim.objects import contact_locations
 from contact_explicit.utils.config import ConfigError
 from contact_explicit.utils.math import (quat_angle_error, quat_apply, quat_conjugate, quat_from_euler_xyz, quat_mul,
-                                         yaw_from_quat)
+                                         rotate_z, yaw_from_quat)
 
 TASKS = ("repose", "reorient")
 
@@ -295,10 +295,8 @@ class BimanualObjectCommand(ContactGoalBase):
 
     def _refresh(self) -> None:
         local = self.local_contacts[self.task]                    # (N, E, 3)
-        # The regrasp turn about the object's z axis (vertical at rest): R_z(-grasp_yaw) local.
-        c, s = self.grasp_yaw.cos()[:, None], self.grasp_yaw.sin()[:, None]
-        x, y = local[..., 0], local[..., 1]
-        local = torch.stack([c * x + s * y, c * y - s * x, local[..., 2]], dim=-1)
+        # The regrasp: the points turned back by grasp_yaw about the object's z axis (vertical at rest).
+        local = rotate_z(local, -self.grasp_yaw[:, None])
         q = self.object.quat_w[:, None, :].expand(-1, local.shape[1], -1)
         world = self.object.pos_w[:, None, :] + quat_apply(q, local)
         self.location.copy_(world)

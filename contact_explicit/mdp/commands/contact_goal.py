@@ -29,7 +29,7 @@ import torch
 from contact_explicit.managers.command_manager import CommandTerm
 from contact_explicit.mdp.commands.gaits import GaitTable
 from contact_explicit.utils.config import ConfigError
-from contact_explicit.utils.math import quat_apply_inverse, sample_uniform, yaw_from_quat
+from contact_explicit.utils.math import quat_apply_inverse, rotate_z, sample_uniform, yaw_from_quat
 
 
 def foothold_positions(n_land: torch.Tensor, theta0: torch.Tensor, origin: torch.Tensor, heading: torch.Tensor,
@@ -54,9 +54,7 @@ def foothold_positions(n_land: torch.Tensor, theta0: torch.Tensor, origin: torch
     ang = (theta0 + heading)[:, None] + (n - 1.0) * half          # (N, E)
     base_xy = origin[:, None, :] + (step * ratio)[..., None] * torch.stack([torch.cos(ang), torch.sin(ang)], dim=-1)
     theta = theta0[:, None] + dtheta * n                          # (N, E)
-    c, s = torch.cos(theta), torch.sin(theta)
-    fx, fy = foot_local[..., 0], foot_local[..., 1]
-    xy = base_xy + torch.stack([c * fx - s * fy, s * fx + c * fy], dim=-1)
+    xy = base_xy + rotate_z(foot_local[..., :2], theta)
     z = torch.full_like(xy[..., 0], height)
     if terrain_height is not None:
         z = z + terrain_height(xy)
