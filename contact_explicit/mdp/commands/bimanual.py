@@ -172,6 +172,7 @@ class BimanualObjectCommand(ContactGoalBase):
         self._rest_quat_2 = rest_quat.expand(2, N, 4)
         self._turns_ahead = p.reorient_angle * torch.tensor([[1.0], [2.0]], device=dev)
         self._first_turn = self._turns_from(self._zero_heading)[0].clone()
+        self._first_grasp = self._grasp_yaw_for(self._zero_heading)
         self.target_pos = torch.zeros(N, 3, device=dev)
         """Object target position, world frame, (num_envs, 3)."""
         self.target_quat = torch.zeros(N, 4, device=dev)
@@ -265,9 +266,9 @@ class BimanualObjectCommand(ContactGoalBase):
         """Make the next repose target current and draw a new next one where ``mask`` is set."""
         self._set_targets(mask, self.next_target_pos, self.next_target_quat, *self._repose_target())
 
-    def _plan_turn(self, mask: torch.Tensor) -> None:
-        """Reorient: one turn from the object's heading now, and the turn after it, where ``mask`` is set."""
-        turned = self._turns_from(self.heading)
+    def _plan_turn(self, mask: torch.Tensor, heading: torch.Tensor) -> None:
+        """Reorient: one turn from ``heading`` (the object's, (num_envs,)) and the turn after it, where ``mask`` is set."""
+        turned = self._turns_from(heading)
         rest_pos, _ = self._rest()
         self._set_targets(mask, rest_pos, turned[0], rest_pos, turned[1])
 
@@ -334,9 +335,10 @@ class BimanualObjectCommand(ContactGoalBase):
         self.turns += starts_hold.float()
         # ... and regrasps when a hold ends: the detach command's reach targets the new points.
         ends_hold = advance & ~is_repose & holding
-        self.grasp_yaw.copy_(torch.where(ends_hold, self._grasp_yaw_for(self.heading), self.grasp_yaw))
+        heading = self.heading
+        self.grasp_yaw.copy_(torch.where(ends_hold, self._grasp_yaw_for(heading), self.grasp_yaw))
         self._advance_repose(is_repose & reached)
-        self._plan_turn(starts_hold)
+        self._plan_turn(starts_hold, heading)
         self.row += advance.long()
         self._draw_duration(advance, p.command_duration)
         self._refresh()
@@ -349,7 +351,7 @@ class BimanualObjectCommand(ContactGoalBase):
         self.overdue.masked_fill_(env_mask, 0.0)
         self.turns.masked_fill_(env_mask, 0.0)
         # The object is reset to its rest pose (heading 0) with the robot.
-        first_grasp = self._grasp_yaw_for(self._zero_heading) * (self.task == 1)
+        first_grasp = self._first_grasp * (self.task == 1)
         self.grasp_yaw.copy_(torch.where(env_mask, first_grasp, self.grasp_yaw))
         # Repose: two targets from the bank. Reorient: the rest pose until the first hold, then one
         # turn from rest (the object is reset to its rest pose with the robot).
