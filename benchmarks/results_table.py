@@ -17,7 +17,8 @@ DEFAULT_METRICS = ("hamming_distance", "contact_location_error", "fall_rate", "e
 #: The default for an evaluation with an object-pose command (it has ``object_pos_error``).
 OBJECT_METRICS = ("object_pos_error_episode_mean", "object_pos_error_episode_se", "object_rot_error_episode_mean",
                   "object_rot_error_episode_se", "hamming_distance", "contact_location_error",
-                  "goals_reached_episode_mean", "goals_at_least_4_share", "fall_rate", "measured_episodes")
+                  "goals_reached_episode_mean", "goals_at_least_4_share", "longest_goal_streak_episode_mean",
+                  "goal_streak_at_least_4_share", "fall_rate", "measured_episodes")
 
 
 def rows_of(metrics: dict[str, float | None], names: list[str]) -> list[tuple[str, list[float | None]]]:
@@ -53,7 +54,8 @@ def main(argv=None) -> int:
     if not isinstance(metrics, dict):
         p.error(f"'{args.json}' has no 'metrics' mapping: is it a play.py --json file?")
     default = OBJECT_METRICS if "object_pos_error" in metrics else DEFAULT_METRICS
-    names = [m for m in args.metrics.split(",") if m] if args.metrics else list(default)
+    # The defaults leave out what an older evaluation lacks (e.g. the goal streak metrics).
+    names = [m for m in args.metrics.split(",") if m] if args.metrics else [m for m in default if m in metrics]
     missing = [m for m in names if m not in metrics]
     if missing:
         valid = sorted(k for k in metrics if "/" not in k)

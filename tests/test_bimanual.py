@@ -230,6 +230,31 @@ def test_reorient_regrasps_so_each_hand_keeps_to_its_side(bimanual_env):
         cmd.params.reorient_regrasp = True
 
 
+def test_only_a_reorient_turn_not_made_is_a_missed_goal(bimanual_env):
+    env = bimanual_env
+    env.reset()
+    cmd = env.command_manager.get("object_pose")
+    obj = env.objects["object"]
+    # Every env's contact command has been due for max_overdue_s. Env 0: reorient hold with the
+    # turn done; env 1: reorient hold, the box far from its target; env 2: repose hold, far from
+    # its target; env 3: reorient detach with the hands still on the box.
+    cmd.task.copy_(torch.tensor([1, 1, 0, 1]))
+    cmd.row.copy_(torch.tensor([1, 1, 1, 0]))
+    cmd._refresh()
+    cmd.target_pos.copy_(obj.pos_w)
+    cmd.target_quat.copy_(obj.quat_w)
+    cmd.target_pos[1:3, 2] += 0.2
+    cmd.time_left_contact.fill_(-cmd.params.max_overdue_s)
+    cmd.overdue.fill_(cmd.params.max_overdue_s)
+    found = env.sim.sensordata[:, env.robot._ee_found].clone()
+    env.sim.sensordata[:, env.robot._ee_found] = 1.0
+    env.command_manager.compute(env.step_dt)
+    env.sim.sensordata[:, env.robot._ee_found] = found
+    assert cmd.goal_reached.tolist() == [1.0, 0.0, 0.0, 0.0]
+    assert cmd.goal_missed.tolist() == [0.0, 1.0, 0.0, 0.0]
+    assert cmd.row.tolist() == [2, 2, 2, 1]           # every command moved on
+
+
 def test_shapes_yaw_symmetry():
     assert ObjectCfg(shape="cuboid", size=[0.2, 0.2, 0.23]).yaw_symmetry == pytest.approx(math.pi / 2)
     assert ObjectCfg(shape="cuboid", size=[0.3, 0.2, 0.23]).yaw_symmetry == pytest.approx(math.pi)

@@ -327,6 +327,38 @@ def test_evaluation_per_episode_mean_and_standard_error():
     assert 0.0 <= metrics["goals_at_least_4_share"] <= 1.0
 
 
+def test_evaluation_longest_streak_of_goals_in_a_row():
+    from contact_explicit.rl.evaluate import evaluate
+
+    torch.manual_seed(7)
+    # Plans given up after 0.04 s overdue: flailing feet both reach and miss goals in 0.7 s episodes.
+    env = make_env(small_task("Quadruped-MultiGait", 4, ("env.episode_length_s=1.2",
+                                                         "env.commands.contact_goal.params.max_overdue_s=0.04")),
+                   device="cpu", verbose=False)
+    g = env.command_manager.get("contact_goal")
+    streak, longest, goals = torch.zeros(4), torch.zeros(4), torch.zeros(4)
+    episodes: list[tuple[float, float]] = []   # (longest streak, goals) per ended episode
+
+    def check(step, evaluator):
+        assert not (g.goal_reached * g.goal_missed).any()   # a goal is reached or given up, not both
+        goals.add_(g.goal_reached)
+        streak.copy_((streak + g.goal_reached) * (1.0 - g.goal_missed))
+        longest.copy_(torch.maximum(longest, streak))
+        ended = env.episode_length_buf == 0
+        episodes.extend(zip(longest[ended].tolist(), goals[ended].tolist()))
+        for t in (streak, longest, goals):
+            t[ended] = 0.0
+
+    metrics = evaluate(env, _FlailPolicy(env.num_actions), steps=120, warmup_steps=0, callback=check, goals_at_least=2)
+    ep = torch.tensor(episodes, dtype=torch.float64)
+    assert len(episodes) == metrics["measured_episodes"] == 8
+    # Some episode's streak was cut short by a missed goal: the reset is exercised.
+    assert (ep[:, 0] < ep[:, 1]).any() and (ep[:, 0] > 0).any(), ep
+    assert metrics["longest_goal_streak_episode_mean"] == pytest.approx(float(ep[:, 0].mean()), abs=1e-9)
+    assert metrics["goals_reached_episode_mean"] == pytest.approx(float(ep[:, 1].mean()), abs=1e-9)
+    assert metrics["goal_streak_at_least_2_share"] == pytest.approx(float((ep[:, 0] >= 2).double().mean()), abs=1e-9)
+
+
 def test_nominal_footholds_are_the_default_pose_feet(gait_env):
     """foot_x: null takes the feet at the default pose (plain MuJoCo kinematics at build time),
     which the batched backend reproduces once the default pose is written with a random yaw."""

@@ -23,8 +23,10 @@ Two kinds of metrics come out of :func:`evaluate`:
   rollout (``measured_episodes``), overall and per group: ``<metric>_episode_mean`` and
   ``<metric>_episode_se`` (standard error of the mean over episodes) of each episode's mean
   Hamming distance, contact-location error, object position and rotation error, and of its
-  number of goals reached; ``goals_at_least_<k>_share``, the share of episodes that reached at
-  least ``k`` goals (``goals_at_least``, default 4).
+  number of goals reached and of its longest streak of goals in a row (``longest_goal_streak``:
+  a goal the command gives up, ``goal_missed``, e.g. a reorient turn not made in time, ends a
+  streak); ``goals_at_least_<k>_share`` and ``goal_streak_at_least_<k>_share``, the shares of
+  episodes that reached at least ``k`` goals, and ``k`` in a row (``goals_at_least``, default 4).
 
 Usage::
 
@@ -80,7 +82,7 @@ class Evaluator:
 
     #: Per-episode metrics whose mean and standard error over finished episodes are reported.
     EPISODE_METRICS = ("hamming_distance", "contact_location_error", "object_pos_error", "object_rot_error",
-                       "goals_reached")
+                       "goals_reached", "longest_goal_streak")
 
     def __init__(self, env: Any, policy: Policy, warmup_steps: int = 50, min_episode_steps: int = 25,
                  goals_at_least: int = 4):
@@ -124,13 +126,14 @@ class Evaluator:
         self._episodes = zero()
         self._falls = zero()
         # Per-episode statistics of each contact-goal term: running sums of the episode in progress,
-        # (num_envs, 7) = valid steps, Hamming, location error and count, position and rotation error,
-        # goals reached; and over finished episodes, per metric (EPISODE_METRICS, plus the share with
-        # at least ``goals_at_least`` goals) the count, sum and sum of squares of the episode values,
-        # per group and over all (last column): (len(EPISODE_METRICS) + 1, 3, groups + 1).
+        # (num_envs, 9) = valid steps, Hamming, location error and count, position and rotation error,
+        # goals reached, current and longest streak of goals in a row; and over finished episodes, per
+        # metric (EPISODE_METRICS, plus the shares with at least ``goals_at_least`` goals and goals in
+        # a row) the count, sum and sum of squares of the episode values, per group and over all
+        # (last column): (len(EPISODE_METRICS) + 2, 3, groups + 1).
         N = env.num_envs
-        self._ep_run = {name: torch.zeros(N, 7, dtype=torch.float64, device=device) for name in self.goal_terms}
-        self._ep_stats = {name: torch.zeros(len(self.EPISODE_METRICS) + 1, 3, len(self._groups.get(name, ())) + 1,
+        self._ep_run = {name: torch.zeros(N, 9, dtype=torch.float64, device=device) for name in self.goal_terms}
+        self._ep_stats = {name: torch.zeros(len(self.EPISODE_METRICS) + 2, 3, len(self._groups.get(name, ())) + 1,
                                             dtype=torch.float64, device=device) for name in self.goal_terms}
         # extras["log"] accumulators: episode keys -> (sum of value * episodes, episodes);
         # other keys -> (sum of values, number of log events).
@@ -214,7 +217,10 @@ class Evaluator:
                     self._group_sums[name] += rows @ one_hot
                     member = torch.cat([one_hot, member], dim=1)
                 run = self._ep_run[name]
-                run += torch.cat([step, term.goal_reached.to(f64)[None]]).T
+                reached = term.goal_reached.to(f64)
+                run[:, :7] += torch.cat([step, reached[None]]).T
+                run[:, 7].add_(reached).mul_(1.0 - term.goal_missed.to(f64))
+                run[:, 8].clamp_(min=run[:, 7])
                 self._close_episodes(name, done & (run[:, 0] > 0), member)
                 run.masked_fill_(done[:, None], 0.0)
 
@@ -235,9 +241,11 @@ class Evaluator:
         run = self._ep_run[name]
         steps = run[:, 0].clamp(min=1.0)
         has_loc = closed & (run[:, 3] > 0)
+        k = self.goals_at_least
         values = torch.stack([run[:, 1] / steps, run[:, 2] / run[:, 3].clamp(min=1.0), run[:, 4] / steps,
-                              run[:, 5] / steps, run[:, 6], (run[:, 6] >= self.goals_at_least).to(run.dtype)])
-        counted = torch.stack([closed, has_loc, closed, closed, closed, closed]).to(run.dtype)  # (M, N)
+                              run[:, 5] / steps, run[:, 6], run[:, 8],
+                              (run[:, 6] >= k).to(run.dtype), (run[:, 8] >= k).to(run.dtype)])
+        counted = torch.stack([closed, has_loc, *[closed] * 6]).to(run.dtype)  # (M, N)
         v = values * counted
         # (M, 3, N) @ (N, G+1): count, sum, sum of squares per metric and column.
         self._ep_stats[name] += torch.stack([counted, v, v * values], dim=1) @ member
@@ -275,7 +283,8 @@ class Evaluator:
                     out[f"{prefix}{group}/object_rot_error"] = ratio(sums["rot_err"][g], sums["steps"][g])
                 out[f"{prefix}{group}/fall_rate"] = ratio(sums["falls"][g], sums["episodes"][g])
                 out[f"{prefix}{group}/episodes"] = float(sums["episodes"][g])
-        names_out = [*self.EPISODE_METRICS, f"goals_at_least_{self.goals_at_least}"]
+        k = self.goals_at_least
+        names_out = [*self.EPISODE_METRICS, f"goals_at_least_{k}", f"goal_streak_at_least_{k}"]
         for name, stats in self._ep_stats.items():
             prefix = "" if single_goal else f"{name}/"
             columns = [*(f"{g}/" for g in self._groups.get(name, ())), ""]
@@ -286,7 +295,7 @@ class Evaluator:
                         continue
                     n, s1, s2 = (float(x) for x in stats[m, :, c])
                     key = f"{prefix}{column}{metric}"
-                    if metric.startswith("goals_at_least"):
+                    if "_at_least_" in metric:
                         out[f"{key}_share"] = s1 / n if n > 0 else math.nan
                         continue
                     mean = s1 / n if n > 0 else math.nan
@@ -314,6 +323,7 @@ def evaluate(
     steps: int,
     warmup_steps: int = 50,
     callback: Callable[[int, Evaluator], None] | None = None,
+    goals_at_least: int = 4,
 ) -> dict[str, float]:
     """Run ``policy`` deterministically on ``env`` for ``steps`` steps and return averaged metrics.
 
@@ -326,13 +336,14 @@ def evaluate(
         warmup_steps: steps before the direct per-step measurements start.
         callback: called as ``callback(step, evaluator)`` after every step (``step`` counts from
             1), e.g. to record video or print progress with ``evaluator.result()``.
+        goals_at_least: ``k`` of the shares of episodes with at least ``k`` goals, and ``k`` in a row.
 
     Returns:
         Metric name -> value; see the module docstring for the keys.
     """
     if steps < 1:
         raise ValueError(f"steps must be >= 1, got {steps}")
-    evaluator = Evaluator(env, policy, warmup_steps=warmup_steps)
+    evaluator = Evaluator(env, policy, warmup_steps=warmup_steps, goals_at_least=goals_at_least)
     try:
         evaluator.start()
         for i in range(1, steps + 1):

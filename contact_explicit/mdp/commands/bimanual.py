@@ -328,6 +328,9 @@ class BimanualObjectCommand(ContactGoalBase):
         held = holding & contact_ok if p.goal_requires_contact else holding
         reached = torch.where(is_repose, pose_ok & held, ok & holding)
         self.goal_reached.copy_(reached.float())
+        # Only a turn not made is a missed goal: repose targets wait until reached, and a detach or
+        # reach command moving on overdue is no pose goal.
+        self.goal_missed.mul_((~is_repose & holding).float())
         self.metrics["goals_reached"] += self.goal_reached
         self.metrics["pose_goals_reached"] += self.goal_reached
         # Reorient asks for the next turn when a detach command ends and a hold begins.

@@ -94,6 +94,9 @@ class ContactGoalBase(CommandTerm):
         """Time left s in the current contact command (s), (num_envs,); negative while overdue."""
         self.goal_reached = torch.zeros(N, device=dev)
         """1 where a goal was reached (the plan advanced by its rule) this step, (num_envs,)."""
+        self.goal_missed = torch.zeros(N, device=dev)
+        """1 where a goal was given up this step (its command moved on overdue, without the goal),
+        (num_envs,): it ends a streak of goals in a row (see ``rl.evaluate``)."""
         self.overdue = torch.zeros(N, device=dev)
         """Time the current contact command has been due without advancing (s), (num_envs,)."""
         self.metrics = {k: torch.zeros(N, device=dev) for k in
@@ -107,7 +110,9 @@ class ContactGoalBase(CommandTerm):
     def _advance(self, due: torch.Tensor, ok: torch.Tensor, dt: float, max_overdue_s: float) -> torch.Tensor:
         """Contact commands that move on, (num_envs,) bool: those whose rule ``ok`` holds, and those
         due for ``max_overdue_s`` without it (no goal); the others that are due count overdue time."""
-        advance = ok | (due & (self.overdue >= max_overdue_s))
+        forced = due & ~ok & (self.overdue >= max_overdue_s)
+        advance = ok | forced
+        self.goal_missed.copy_(forced.float())
         self.overdue.copy_(torch.where(due & ~advance, self.overdue + dt, torch.zeros_like(self.overdue)))
         return advance
 
@@ -146,6 +151,7 @@ class ContactGoalBase(CommandTerm):
         self._loc_count.masked_fill_(env_mask, 0.0)
         self._steps.masked_fill_(env_mask, 0.0)
         self.goal_reached.masked_fill_(env_mask, 0.0)
+        self.goal_missed.masked_fill_(env_mask, 0.0)
 
     def _update_metrics(self) -> None:
         robot = self.env.robot
