@@ -4,6 +4,7 @@
     python train.py --task Quadruped-Velocity --num_envs 8192 --max_iterations 500 env.sim.dt=0.004
     python train.py --task Quadruped-Velocity --resume               # latest run of the task
     python train.py --task Quadruped-Velocity --checkpoint logs/.../model_400.pt
+    python train.py --task Humanoid-Bimanual --init_from checkpoints/Humanoid-Bimanual-Reorient.pt
     python train.py --task list
 
 Trailing ``key.path=value`` arguments override any field of the task's YAML.
@@ -31,6 +32,9 @@ def parse_args(argv=None):
     p.add_argument("--seed", type=int, default=None, help="random seed (default: the task's)")
     p.add_argument("--resume", action="store_true", help="continue the latest run of this task")
     p.add_argument("--checkpoint", default=None, help="checkpoint to start from (implies --resume)")
+    p.add_argument("--init_from", default=None, metavar="CHECKPOINT",
+                   help="start a new run from this checkpoint's networks (any task with the same observation and "
+                        "action sizes); optimizer, iteration and curricula start afresh")
     p.add_argument("--log_root", default="logs", help="root folder of run logs (default logs)")
     p.add_argument("--run_name", default="", help="suffix of the run folder name")
     p.add_argument("overrides", nargs="*", help="config overrides key.path=value")
@@ -65,6 +69,8 @@ def main(argv=None) -> int:
             # iterations to seconds so the default run shows progress.
             overrides.append(f"env.num_envs={CPU_NUM_ENVS}")
             print(f"note: no GPU, training {CPU_NUM_ENVS} envs on the CPU (--num_envs to change)")
+        if args.init_from and (args.resume or args.checkpoint):
+            raise ConfigError("--init_from starts a new run; it cannot be combined with --resume or --checkpoint")
         if args.seed is not None:
             overrides.append(f"seed={args.seed}")
         if args.max_iterations is not None:
@@ -102,6 +108,10 @@ def train(task, args) -> int:
         runner.load(str(resume_from))
         runner.current_learning_iteration += 1
         print(f"resumed from {resume_from} at iteration {runner.current_learning_iteration}")
+    elif args.init_from:
+        infos = runner.init_from(args.init_from)
+        print(f"initialised from {args.init_from} (trained for {infos.get('task', 'an unnamed task')}): "
+              "networks only, a new run")
     if log_dir is not None:
         log_dir.mkdir(parents=True, exist_ok=True)
         (log_dir / "task.yaml").write_text(yaml.safe_dump(task_dict, sort_keys=False))

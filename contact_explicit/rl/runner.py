@@ -167,6 +167,18 @@ class Runner(OnPolicyRunner):
         return loaded
 
 
+    def init_from(self, path: str, map_location: str | None = None) -> dict:
+        """Start a fresh run from the networks of checkpoint ``path``, trained for this or another
+        task with the same observation and action sizes (e.g. the joint bimanual task from a
+        reorient-only policy): actor and critic (with their normalisers) are loaded; the
+        optimizer, iteration count, entropy schedule and curricula start afresh."""
+        infos = check_checkpoint(path, None, self.env, map_location=map_location or self.device)
+        load_cfg = {"actor": True, "critic": True, "optimizer": False, "iteration": False}
+        super().load(path, load_cfg, strict=True, map_location=map_location or self.device)
+        self.loaded_infos = infos
+        return infos
+
+
 def save_slim_checkpoint(src: str | os.PathLike, dst: str | os.PathLike) -> Path:
     """Copy checkpoint ``src`` without optimizer state and with every tensor on the CPU: the
     form committed to the repository (a third of the size; loads for play, export and resume)."""
@@ -181,8 +193,9 @@ def save_slim_checkpoint(src: str | os.PathLike, dst: str | os.PathLike) -> Path
     return dst
 
 
-def check_checkpoint(path: str | os.PathLike, task_name: str, env, map_location: str = "cpu") -> dict:
-    """Fail with a clear message when ``path`` is missing or was trained for another task or sizes."""
+def check_checkpoint(path: str | os.PathLike, task_name: str | None, env, map_location: str = "cpu") -> dict:
+    """Fail with a clear message when ``path`` is missing or was trained for another task
+    (``task_name`` None: any task) or other observation and action sizes."""
     path = Path(path)
     if not path.is_file():
         raise ConfigError(f"checkpoint '{path}' does not exist")
@@ -192,13 +205,14 @@ def check_checkpoint(path: str | os.PathLike, task_name: str, env, map_location:
         raise ConfigError(f"checkpoint '{path}' cannot be read: {err}") from None
     infos = data.get("infos") or {}
     ckpt_task = infos.get("task")
-    if ckpt_task is not None and ckpt_task != task_name:
+    if task_name is not None and ckpt_task is not None and ckpt_task != task_name:
         raise ConfigError(f"checkpoint '{path}' was trained for task '{ckpt_task}', not '{task_name}'; "
                           f"run with --task {ckpt_task}")
     want = checkpoint_signature(env)
     for key in ("obs_dims", "num_actions"):
         if key in infos and infos[key] != want[key]:
-            raise ConfigError(f"checkpoint '{path}' has {key}={infos[key]} but task '{task_name}' has {want[key]}")
+            task = f"task '{task_name}'" if task_name else "this task"
+            raise ConfigError(f"checkpoint '{path}' has {key}={infos[key]} but {task} has {want[key]}")
     return infos
 
 
