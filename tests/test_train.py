@@ -75,26 +75,27 @@ def test_checkpoint_errors(trained_run, tmp_path):
 
 def test_init_from_starts_a_new_run_of_another_task_from_the_networks(trained_run, tmp_path, capsys):
     root, run = trained_run
-    ckpt = torch.load(run / "model_2.pt", weights_only=False)
+    ckpt = torch.load(run / "model_1.pt", weights_only=False)
     task = small_task("Quadruped-Velocity-Forward")
     runner = Runner(make_env(task, device="cpu", verbose=False), task.agent, task.name, None, "cpu")
-    assert runner.init_from(str(run / "model_2.pt"))["task"] == "Quadruped-Velocity"
+    assert runner.init_from(str(run / "model_1.pt"))["task"] == "Quadruped-Velocity"
     assert runner.current_learning_iteration == 0
+    assert ckpt["num_updates"] > 0 and runner.alg.num_updates == 0   # the entropy schedule restarts
     actor = runner.alg.actor.state_dict()
     assert actor.keys() == ckpt["actor_state_dict"].keys()
     assert all(torch.equal(actor[k], ckpt["actor_state_dict"][k]) for k in actor)
     # The CLI: a new run folder of the other task, counting from iteration 0.
     logs = tmp_path / "logs"
     assert train.main(["--task", "Quadruped-Velocity-Forward", "--max_iterations", "1", "--log_root", str(logs),
-                       "--init_from", str(run / "model_2.pt"), *SMALL]) == 0
+                       "--init_from", str(run / "model_1.pt"), *SMALL]) == 0
     assert "initialised from" in capsys.readouterr().out
     (new_run,) = (logs / "Quadruped-Velocity-Forward").iterdir()
     assert sorted(p.name for p in new_run.glob("model_*.pt")) == ["model_0.pt"]   # resumed, it would be model_3
-    assert train.main(["--task", "Quadruped-Velocity", "--init_from", str(run / "model_2.pt"), "--resume",
+    assert train.main(["--task", "Quadruped-Velocity", "--init_from", str(run / "model_1.pt"), "--resume",
                        *SMALL]) == 2
     assert "cannot be combined with --resume or --checkpoint" in capsys.readouterr().err
     # Sizes still have to match.
-    assert train.main(["--task", "Quadruped-Velocity", "--init_from", str(run / "model_2.pt"), "--log_root",
+    assert train.main(["--task", "Quadruped-Velocity", "--init_from", str(run / "model_1.pt"), "--log_root",
                        str(logs), *SMALL, "env.observations.policy.terms.height={func: base_height}"]) == 2
     assert "but this task has" in capsys.readouterr().err
 

@@ -47,6 +47,8 @@ class EntropyDecayPPO(PPO):
         return {**super().save(), "num_updates": self.num_updates}
 
     def load(self, loaded_dict: dict, load_cfg: dict | None, strict: bool):
-        self.num_updates = int(loaded_dict.get("num_updates", 0))
+        # A new run from another run's networks (load_cfg iteration False) restarts the schedule.
+        resumes = load_cfg is None or load_cfg.get("iteration", True)
+        self.num_updates = int(loaded_dict.get("num_updates", 0)) if resumes else 0
         self.entropy_coef = self.entropy_coef_at(self.num_updates)
         return super().load(loaded_dict, load_cfg, strict)
