@@ -153,15 +153,30 @@ def test_repose_goal_advances_within_threshold(bimanual_env):
     cmd.target_quat.copy_(obj.quat_w)
     cmd.target_pos[0, 2] += 0.2                        # env 0 is far from its target
     # Both hands touch the box, except in env 3 (one hand off): there the box is not held.
-    found = env.sim.sensordata[:, env.robot._ee_found]
+    found = env.sim.sensordata[:, env.robot._ee_found].clone()
     env.sim.sensordata[:, env.robot._ee_found] = torch.tensor([[1.0, 1.0]] * 3 + [[1.0, 0.0]])
-    nxt = cmd.next_target_pos.clone()
+    # Mid-command (a second left) nothing is reached: a goal is judged as a hold command ends.
+    cmd.time_left_contact.fill_(1.0)
     env.command_manager.compute(env.step_dt)
-    env.sim.sensordata[:, env.robot._ee_found] = found
+    assert cmd.goal_reached.tolist() == [0.0] * 4
+    nxt = cmd.next_target_pos.clone()
+    cmd.time_left_contact.fill_(0.0)
+    env.command_manager.compute(env.step_dt)
     assert cmd.goal_reached.tolist() == [0.0, 1.0, 1.0, 0.0]
     assert torch.equal(cmd.target_pos[1:3], nxt[1:3])  # the next target became current
     assert not torch.equal(cmd.next_target_pos[1:3], nxt[1:3])
     assert torch.equal(cmd.target_pos[3], obj.pos_w[3]) # env 3 keeps its target
+    # With goals judged at once, the same pose counts mid-command.
+    cmd.params.repose_goal_per_command = False
+    try:
+        cmd.target_pos.copy_(obj.pos_w)
+        cmd.target_quat.copy_(obj.quat_w)
+        cmd.time_left_contact.fill_(1.0)
+        env.command_manager.compute(env.step_dt)
+        assert cmd.goal_reached.tolist() == [1.0, 1.0, 1.0, 0.0]
+    finally:
+        cmd.params.repose_goal_per_command = True
+        env.sim.sensordata[:, env.robot._ee_found] = found
 
 
 def test_reorient_turns_by_the_angle_per_hold_from_the_objects_heading(bimanual_env):
@@ -534,16 +549,21 @@ def test_video_markers_show_the_hands_goals_and_the_target_pose(bimanual_env):
 
 def test_a_scripted_lift_reaches_the_curriculums_first_goals_but_not_the_full_ranges():
     # The curriculum's start pays the goal bonus for a lift that a script manages (squeeze, lift
-    # with the hands kept turned as at the start): at least the 3 goals per episode that widen the
-    # ranges. The same lift against targets from the full training ranges reaches fewer.
+    # with the hands kept turned as at the start, hold): at least the 3 goals per episode that
+    # widen the ranges, one per hold command that ends with the box on target. The same lift
+    # against targets from the full training ranges reaches fewer. The script's box hangs tilted
+    # by 0.21-0.24 rad (the pose a policy would correct), so the rotation threshold is 0.25 here.
     goals = {}
     for scale in (0.0, 1.0):
         hands = ScriptedHands("Humanoid-Bimanual-Repose")
         cmd = hands.env.command_manager.get("object_pose")
         assert float(cmd.range_scale) == 0.0               # the task's curriculum starts at 0
+        cmd.params.rot_threshold = 0.25
         cmd.set_range_scale(scale)
         cmd.reset(torch.ones(1, dtype=torch.bool))         # targets from the rescaled bank
-        for dy, dz, steps in ((0.05, 0.0, 60), (-0.02, 0.0, 50), (-0.02, 0.12, 100), (-0.02, 0.12, 100)):
+        for dy, dz, steps in ((0.05, 0.0, 60), (-0.02, 0.0, 50), (-0.02, 0.12, 100), (-0.02, 0.12, 300)):
             hands.move([[0.0, 0.1 + dy, dz], [0.0, -(0.1 + dy), dz]], steps, keep_orientation=True)
         goals[scale] = int(cmd.metrics["pose_goals_reached"][0])
+        # Hold commands of 1-1.5 s: at most one goal per command.
+        assert goals[scale] <= int(cmd.row[0]) - 1, (goals, int(cmd.row[0]))
     assert goals[1.0] < 3 <= goals[0.0], goals

@@ -4,8 +4,9 @@ Two tasks, drawn per environment:
 
 * ``repose``: after an approach command (hands in the air, reaching for the object), both hands
   hold two opposite faces for the rest of the episode while the object tracks target poses in
-  the air; a new target is drawn whenever the object is within ``pos_threshold`` and
-  ``rot_threshold`` of the current one while both hands touch it.
+  the air; the hold is a sequence of contact commands, and a new target is drawn when one ends
+  with the object within ``pos_threshold`` and ``rot_threshold`` of the current target while both
+  hands touch it (``repose_goal_per_command``; or at once whenever it is, with that off).
 * ``reorient``: the hands alternate between a detach command and a hold command. Each hold
   command asks for the object to turn ``reorient_angle`` about the vertical, on the table, from
   the heading it has when the hold begins (the plan is re-anchored on the object, so one missed
@@ -109,6 +110,12 @@ class BimanualObjectCommand(ContactGoalBase):
         goal_requires_contact: bool = True
         """A repose goal counts only while both hands touch the object: a box pushed onto an edge
         by one hand rises ~2 cm, within the first targets of the curriculum, without being held."""
+        repose_goal_per_command: bool = True
+        """A repose goal is reached when a hold command ends with the object within the thresholds
+        (at most one goal per command, so the bonus pays for reaching and holding a target). False:
+        whenever the object is within them; a target met as it becomes current then counts at once,
+        and with targets close together (a curriculum's narrow first ranges) the bonus is paid step
+        after step while the box is held still, then vanishes as the ranges widen."""
         max_overdue_s: float = 2.0
         """A contact command overdue this long advances anyway (no bonus)."""
 
@@ -324,9 +331,11 @@ class BimanualObjectCommand(ContactGoalBase):
         ok = ok & (is_repose | ~holding | pose_ok)
         advance = self._advance(due, ok, dt, p.max_overdue_s)
 
-        # Pose goals: repose moves on whenever reached; reorient when its hold command ends.
+        # Pose goals: repose when reached (at a command's end, or at once); reorient when its hold
+        # command ends.
         held = holding & contact_ok if p.goal_requires_contact else holding
-        reached = torch.where(is_repose, pose_ok & held, ok & holding)
+        repose_reached = pose_ok & held & ok if p.repose_goal_per_command else pose_ok & held
+        reached = torch.where(is_repose, repose_reached, ok & holding)
         self.goal_reached.copy_(reached.float())
         # Only a turn not made is a missed goal: repose targets wait until reached, and a detach or
         # reach command moving on overdue is no pose goal.
