@@ -331,7 +331,7 @@ def test_evaluation_longest_streak_of_goals_in_a_row():
     from contact_explicit.rl.evaluate import evaluate
 
     torch.manual_seed(7)
-    # Plans given up after 0.04 s overdue: flailing feet both reach and miss goals in 0.7 s episodes.
+    # Plans given up after 0.04 s overdue: flailing feet both reach and miss goals in 1.2 s episodes.
     env = make_env(small_task("Quadruped-MultiGait", 4, ("env.episode_length_s=1.2",
                                                          "env.commands.contact_goal.params.max_overdue_s=0.04")),
                    device="cpu", verbose=False)

@@ -166,7 +166,6 @@ class Runner(OnPolicyRunner):
                 print(f"note: '{path}' has curriculum state for {', '.join(skipped)}, which this task lacks")
         return loaded
 
-
     def init_from(self, path: str, map_location: str | None = None) -> dict:
         """Start a fresh run from the networks of checkpoint ``path``, trained for this or another
         task with the same observation and action sizes (e.g. the joint bimanual task from a
