@@ -329,7 +329,9 @@ class BimanualObjectCommand(ContactGoalBase):
         ok = due & contact_ok if p.advance_requires_contact else due
         # A reorient hold ends only once the turn is done.
         ok = ok & (is_repose | ~holding | pose_ok)
-        advance = self._advance(due, ok, dt, p.max_overdue_s)
+        # Only a reorient hold carries a goal that can be missed: repose targets wait until reached,
+        # and a detach or reach command moving on overdue is no pose goal.
+        advance = self._advance(due, ok, dt, p.max_overdue_s, has_goal=~is_repose & holding)
 
         # Pose goals: repose when reached (at a command's end, or at once); reorient when its hold
         # command ends.
@@ -337,9 +339,6 @@ class BimanualObjectCommand(ContactGoalBase):
         repose_reached = pose_ok & held & ok if p.repose_goal_per_command else pose_ok & held
         reached = torch.where(is_repose, repose_reached, ok & holding)
         self.goal_reached.copy_(reached.float())
-        # Only a turn not made is a missed goal: repose targets wait until reached, and a detach or
-        # reach command moving on overdue is no pose goal.
-        self.goal_missed.mul_((~is_repose & holding).float())
         self.metrics["goals_reached"] += self.goal_reached
         self.metrics["pose_goals_reached"] += self.goal_reached
         # Reorient asks for the next turn when a detach command ends and a hold begins.

@@ -107,12 +107,15 @@ class ContactGoalBase(CommandTerm):
         """Whether every end-effector's actual contact equals I_1, (num_envs,) bool."""
         return (self.env.robot.ee_contact == self.indicator).all(dim=1)
 
-    def _advance(self, due: torch.Tensor, ok: torch.Tensor, dt: float, max_overdue_s: float) -> torch.Tensor:
+    def _advance(self, due: torch.Tensor, ok: torch.Tensor, dt: float, max_overdue_s: float,
+                 has_goal: torch.Tensor | None = None) -> torch.Tensor:
         """Contact commands that move on, (num_envs,) bool: those whose rule ``ok`` holds, and those
-        due for ``max_overdue_s`` without it (no goal); the others that are due count overdue time."""
+        due for ``max_overdue_s`` without it (no goal); the others that are due count overdue time.
+        A forced one sets ``goal_missed`` where the command carries a goal (``has_goal``, (num_envs,)
+        bool; None: every command does)."""
         forced = due & ~ok & (self.overdue >= max_overdue_s)
         advance = ok | forced
-        self.goal_missed.copy_(forced.float())
+        self.goal_missed.copy_((forced if has_goal is None else forced & has_goal).float())
         self.overdue.copy_(torch.where(due & ~advance, self.overdue + dt, torch.zeros_like(self.overdue)))
         return advance
 
