@@ -44,6 +44,9 @@ def main(argv=None) -> int:
     p.add_argument("--out", default=str(ROOT / ".gpu-kernels" / "kernels.tar.xz"))
     p.add_argument("--steps", type=int, default=3, help="env steps per task (with a reset before)")
     p.add_argument("--max_modules", type=int, default=None, help="compile at most this many modules (a quick check)")
+    p.add_argument("--all_modules", action="store_true",
+                   help="also compile the modules that were imported but that no task's steps loaded "
+                        "(several times longer; they would compile on the GPU only if some other code path used them)")
     args = p.parse_args(argv)
 
     import torch
@@ -70,7 +73,10 @@ def main(argv=None) -> int:
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     t0, compiled, failed = time.time(), 0, []
-    modules = [m for m in user_modules.values() if m.kernels]
+    # Only the modules the tasks' steps loaded, unless asked: mujoco-warp imports many more (other
+    # geom pairs, solvers, gradients) that these scenes never launch; compiling those as well kept
+    # the 2-core machine busy for over 20 minutes.
+    modules = [m for m in user_modules.values() if m.kernels and (m.execs or args.all_modules)]
     modules.sort(key=lambda m: not m.execs)   # the ones the tasks loaded first
     with tempfile.TemporaryDirectory(prefix="warp_aot_") as tmpdir:
         staging = Path(tmpdir)
