@@ -68,10 +68,11 @@ def main(argv=None) -> int:
     chains = arm_chains(env, args.action)
     start = mujoco.MjData(mjm)
     start.qpos[:] = env.sim.qpos[0].numpy()
-    n = min(args.samples, cmd._bank_pos.shape[0])
+    bank_pos, bank_quat = cmd.target_bank()
+    n = min(args.samples, bank_pos.shape[0])
     worst = np.zeros(n)
     for k in range(n):
-        points = cmd._bank_pos[k] + quat_apply(cmd._bank_quat[k].expand(env.robot.num_ee, 4), cmd.local_contacts[0])
+        points = bank_pos[k] + quat_apply(bank_quat[k].expand(env.robot.num_ee, 4), cmd.local_contacts[0])
         errors = []
         for e, (site, joints) in enumerate(zip(env.robot.ee_site_ids, chains)):
             data = mujoco.MjData(mjm)
@@ -82,9 +83,9 @@ def main(argv=None) -> int:
     print(f"{args.task}, {n} repose targets ({ranges} ranges): both contact points within 1 cm "
           f"{np.mean(worst < 0.01):.0%}, within 3 cm {np.mean(worst < 0.03):.0%}; "
           f"median error of the worse hand {np.median(worst):.3f} m")
-    bank = cmd._bank_pos.shape[0]
-    rest_pos = (cmd._bank_pos - cmd.object.default_pos).norm(dim=1).mean()
-    rest_rot = quat_angle_error(cmd._bank_quat, cmd.object.default_quat.expand(bank, 4)).mean()
+    bank = bank_pos.shape[0]
+    rest_pos = (bank_pos - cmd.object.default_pos).norm(dim=1).mean()
+    rest_rot = quat_angle_error(bank_quat, cmd.object.default_quat.expand(bank, 4)).mean()
     print(f"box left at rest, all {bank} targets of the bank: position error {rest_pos:.3f} m, "
           f"rotation error {rest_rot:.3f} rad")
     return 0

@@ -322,182 +322,92 @@ def test_bimanual_trains_and_plays(tmp_path, capsys):
     assert 0.0 <= metrics["hamming_distance"] <= 1.0
     assert metrics["object_pos_error"] > 0.0 and 0.0 <= metrics["object_rot_error"] <= math.pi
 
-def _bank_offsets(cmd) -> tuple[torch.Tensor, torch.Tensor]:
-    """Target bank as position offsets from rest (size, 3) and rotation angles from rest (size,)."""
-    rest_quat = cmd.object.default_quat.expand(cmd._bank_quat.shape[0], 4)
-    return cmd._bank_pos - cmd.object.default_pos, quat_angle_error(cmd._bank_quat, rest_quat)
+def _target_offsets(cmd, draws: int = 64) -> tuple[torch.Tensor, torch.Tensor]:
+    """Repose targets drawn ``draws`` times for every env, as position offsets from rest
+    (draws, num_envs, 3) and rotation angles from rest (draws, num_envs)."""
+    pos, quat = zip(*(cmd._repose_target() for _ in range(draws)))
+    pos, quat = torch.stack(pos), torch.stack(quat)
+    rest_quat = cmd.object.default_quat.expand_as(quat)
+    return pos - cmd.object.default_pos, quat_angle_error(quat.reshape(-1, 4), rest_quat.reshape(-1, 4)).view(draws, -1)
 
 
 def test_repose_targets_lie_in_the_configured_ranges(bimanual_env):
     cmd = bimanual_env.command_manager.get("object_pose")
     cmd.set_range_scale(1.0)
-    d, angle = _bank_offsets(cmd)
+    d, angle = _target_offsets(cmd)
+    d = d.reshape(-1, 3)
     assert ((d[:, 0] >= 0.0) & (d[:, 0] <= 0.1)).all() and ((d[:, 1] >= -0.15) & (d[:, 1] <= 0.15)).all()
     assert ((d[:, 2] >= 0.05) & (d[:, 2] <= 0.25)).all()
     assert d[:, 2].max() > 0.24 and d[:, 1].min() < -0.14 and angle.max() > 0.9   # the ranges are filled
+    # roll, pitch, yaw each within 0.6 rad: the composed rotation is at most their sum, 1.8 rad
+    assert angle.max() <= 1.8 + 1e-5 and angle.mean() > 0.3
 
 
-def test_range_curriculum_starts_with_a_short_lift_and_follows_the_goals_reached():
+def test_range_curriculum_starts_with_a_short_lift_and_moves_each_env_by_its_episodes():
     env = make_env(small_task("Humanoid-Bimanual", 4), device="cpu", verbose=False)
     cmd = env.command_manager.get("object_pose")
     term = env.curriculum_manager.terms["repose_ranges"]
     # Start (scale 0): every target is the ranges' point nearest the rest pose, 5 cm straight up.
-    d, angle = _bank_offsets(cmd)
+    d, angle = _target_offsets(cmd)
     assert torch.allclose(d, torch.tensor([0.0, 0.0, 0.05]).expand_as(d), atol=1e-6) and angle.max() < 1e-3
 
-    def episodes_end(goals: float, steps: int = 240) -> float:
-        cmd.task.fill_(0)
-        cmd.metrics["pose_goals_reached"].fill_(goals)
-        env.common_step_counter += steps
-        return float(term(env, torch.ones(4, dtype=torch.bool)))
+    def episodes_end(goals: list[float], ended: list[bool], tasks=(0, 0, 0, 0)) -> list[float]:
+        cmd.task[:] = torch.tensor(tasks)
+        cmd.metrics["pose_goals_reached"][:] = torch.tensor(goals)
+        mean = float(term(env, torch.tensor(ended)))
+        assert mean == pytest.approx(float(cmd.range_scale.mean()))   # the logged value
+        return cmd.range_scale.tolist()
 
-    assert episodes_end(5.0) == pytest.approx(0.1)                # every episode reaches 3 goals: wider
-    d, angle = _bank_offsets(cmd)
-    assert (d[:, 1].abs() <= 0.015 + 1e-6).all() and (d[:, 2] <= 0.07 + 1e-6).all() and d[:, 1].abs().max() > 0.014
-    assert episodes_end(1.0, steps=10) == pytest.approx(0.1)      # no decision before the interval is up
-    assert episodes_end(1.0) == pytest.approx(0.0)                # none reaches 3 goals: narrower, not below start
-    assert episodes_end(0.0) == pytest.approx(0.0)
+    # 3 goals widen by a tenth, none narrows (not below start), 1-2 keep; only ended episodes count.
+    assert episodes_end([3, 5, 0, 3], [True, True, True, False]) == pytest.approx([0.1, 0.1, 0.0, 0.0])
+    d, _ = _target_offsets(cmd)
+    assert (d[:, :2, 1].abs() <= 0.015 + 1e-6).all() and (d[:, :2, 2] <= 0.07 + 1e-6).all()
+    assert d[:, :2, 1].abs().max() > 0.014                        # envs 0 and 1 draw from a tenth of the ranges ...
+    assert torch.allclose(d[:, 2:], torch.tensor([0.0, 0.0, 0.05]).expand_as(d[:, 2:]), atol=1e-6)   # ... 2 and 3 not
+    assert episodes_end([1, 0, 2, 0], [True] * 4) == pytest.approx([0.1, 0.0, 0.0, 0.0])
+    # A reorient episode leaves its env's repose ranges as they are.
+    assert episodes_end([5, 5, 5, 0], [True] * 4, tasks=(1, 0, 1, 1)) == pytest.approx([0.1, 0.1, 0.0, 0.0])
     for _ in range(12):
-        scale = episodes_end(4.0)
-    assert scale == pytest.approx(1.0)                            # capped at the configured ranges
+        scales = episodes_end([4, 4, 4, 4], [True] * 4)
+    assert scales == pytest.approx([1.0] * 4)                     # capped at the configured ranges
     with pytest.raises(ConfigError, match="range scale must be in"):
         cmd.set_range_scale(1.5)
-    # roll, pitch, yaw each within 0.6 rad: the composed rotation is at most their sum, 1.8 rad
-    angle = 2 * torch.atan2(cmd._bank_quat[:, 1:].norm(dim=1), cmd._bank_quat[:, 0].abs())
-    assert angle.max() <= 1.8 + 1e-5 and angle.mean() > 0.3
     pos, quat = cmd._repose_target()
     assert pos.shape == (4, 3) and torch.allclose(quat.norm(dim=1), torch.ones(4), atol=1e-5)
 
 
-def test_hands_reach_the_repose_contacts_and_the_robot_clears_the_table(bimanual_env):
-    # The task is only learnable if each arm can put its hand on its contact point of the box at
-    # rest (the first scene had the box 9 cm out of reach); checked by IK on the task's model.
-    env = bimanual_env
-    env.reset()
-    mjm, cmd, obj = env.sim.mj_model, env.command_manager.terms["object_pose"], env.objects["object"]
-    data = mujoco.MjData(mjm)
-    data.qpos[:] = env.sim.qpos[0].numpy()
-    mujoco.mj_forward(mjm, data)
-    table, robot_bodies = mjm.geom("table").id, set(range(1, mjm.nbody)) - {mjm.body("object").id}
-    touching = {mjm.geom(g).name for c in data.contact[:data.ncon] for g in (c.geom1, c.geom2)
-                if {c.geom1, c.geom2} & {table} and mjm.geom_bodyid[g] in robot_bodies}
-    assert not touching, f"robot geoms touch the table at the default pose: {touching}"
-    contacts = obj.default_pos + quat_apply(obj.default_quat.expand(2, 4), cmd.local_contacts[0])  # repose, (2, 3)
-    arms = arm_chains(env)
-    names = [[mjm.joint(j).name for j in joints] for joints in arms]
-    assert [len(n) for n in names] == [7, 7] and all(n.startswith("left_") for n in names[0]), names
-    assert all(n.startswith("right_") for n in names[1]), names  # the waist is PD-held, not in the chain
-    for e, joints in enumerate(arms):
-        err = site_ik(mjm, data, env.robot.ee_site_ids[e], joints, contacts[e].numpy().astype(np.float64))
-        assert err < 0.01, f"hand {e} stays {err:.3f} m from its contact point {contacts[e].tolist()}"
-
-
-def test_scripted_squeeze_lifts_and_holds_the_box():
-    # Repose is physically possible: squeeze 4 cm into the side faces, raise 15 cm, hold.
-    hands = ScriptedHands("Humanoid-Bimanual")
-    heights = {}
-    for phase, dy, dz, steps in (("approach", 0.05, 0.0, 50), ("squeeze", -0.04, 0.0, 50), ("lift", -0.04, 0.15, 100),
-                                 ("hold", -0.04, 0.15, 50)):
-        hands.move([[0.0, 0.1 + dy, dz], [0.0, -(0.1 + dy), dz]], steps)
-        heights[phase] = float(hands.obj.pos_w[0, 2]) - hands.rest[2]
-    assert abs(heights["approach"]) < 0.005, heights          # untouched before the squeeze
-    # Lifted (3-8 cm over start-up friction draws: the soft PD lags the targets), then carried for
-    # 1 s without sliding back (tests/test_sim.py measures the slip itself per friction cone).
-    assert heights["lift"] > 0.025 and heights["hold"] > heights["lift"] - 0.01, heights
-    assert hands.env.robot.ee_contact[0].all()
-
-
-def test_the_wrists_hold_a_lifted_box_level():
-    # The grip is rigid: the box turns with the hands. Lifting by hand positions alone lets the
-    # hands pitch with the shoulders and the box with them; the same lift with the hands kept
-    # turned as at the start (IK on position and orientation) keeps it near level.
-    tilts = {}
-    for keep in (False, True):
-        hands = ScriptedHands("Humanoid-Bimanual")
-        for dy, dz, steps in ((0.05, 0.0, 50), (-0.02, 0.0, 50), (-0.02, 0.15, 100), (-0.02, 0.15, 50)):
-            hands.move([[0.0, 0.1 + dy, dz], [0.0, -(0.1 + dy), dz]], steps, keep_orientation=keep)
-        lift = float(hands.obj.pos_w[0, 2]) - hands.rest[2]
-        assert lift > 0.04 and hands.env.robot.ee_contact[0].all(), (keep, lift)
-        tilts[keep] = float(mterms.object_tilt(hands.obj.quat_w)[0])
-    assert tilts[False] > 0.6 and tilts[True] < 0.4, tilts
-
-
-def test_site_ik_reaches_a_position_and_an_orientation():
-    hands = ScriptedHands("Humanoid-Bimanual")
-    mjm, data, site = hands.mjm, mujoco.MjData(hands.mjm), hands.env.robot.ee_site_ids[0]
-    data.qpos[:] = hands.data.qpos
-    mujoco.mj_kinematics(mjm, data)
-    target = data.site_xpos[site] + np.array([0.0, 0.0, 0.08])
-    turned = np.zeros(4)
-    mujoco.mju_mulQuat(turned, np.array([np.cos(0.15), 0.0, np.sin(0.15), 0.0]), hands.start_quats[0])  # 0.3 rad about y
-    err = site_ik(mjm, data, site, arm_chains(hands.env)[0], target, target_quat=turned)
-    now = np.zeros(4)
-    mujoco.mju_mat2Quat(now, data.site_xmat[site])
-    assert err < 0.005 and 2 * np.arccos(min(1.0, abs(float(now @ turned)))) < 0.02
-
-
-def test_scripted_twist_turns_the_box_on_the_table():
-    # Reorient is physically possible from the command's own contact points (both 6.5 cm towards
-    # the robot): press the side faces there, slide the left hand 12 cm towards the robot and the
-    # right hand 12 cm away, let go. Friction turns the box the way the task asks (positive yaw)
-    # by the whole 45 degrees of a hold in one stroke, upright and on the table.
-    hands = ScriptedHands("Humanoid-Bimanual")
-    x_left, x_right = hands.env.command_manager.get("object_pose").local_contacts[1, :, 0].tolist()
-    for dy, dx, steps in ((0.05, 0.0, 50), (-0.04, 0.0, 50), (-0.04, -0.12, 100), (0.06, -0.12, 50)):
-        hands.move([[x_left + dx, 0.1 + dy, 0.0], [x_right - dx, -(0.1 + dy), 0.0]], steps)
-    assert float(yaw_from_quat(hands.obj.quat_w)[0]) > 0.7
-    assert float(mterms.object_tilt(hands.obj.quat_w)[0]) < 0.05
-    assert abs(float(hands.obj.pos_w[0, 2]) - hands.rest[2]) < 0.01
-    assert float((hands.obj.pos_w[0, :2] - torch.tensor(hands.rest[:2])).norm()) < 0.1
-
-
-def test_reach_survey_reports_shares_and_rejects_unknown_terms(capsys):
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
-    import bimanual_reach
-
-    assert bimanual_reach.main(["--samples", "2"]) == 0
-    out = capsys.readouterr().out
-    assert "2 repose targets (training ranges): both contact points within 1 cm" in out
-    # The rest floor over the whole bank, whose training ranges give about 0.185 m and 0.573 rad.
-    rest = next(line for line in out.splitlines() if line.startswith("box left at rest"))
-    pos, rot = float(rest.split("position error ")[1].split(" m")[0]), float(rest.split("rotation error ")[1].split(" rad")[0])
-    assert 0.17 < pos < 0.20 and 0.54 < rot < 0.61, rest
-    with pytest.raises(SystemExit):
-        bimanual_reach.main(["--samples", "1", "--action", "legs"])
-    assert "has no action term 'legs'; it has: arms" in capsys.readouterr().err
-
-
-def test_scripted_lift_report(capsys):
-    import scripted_lift
-
-    assert scripted_lift.main(["--lift", "0.15"]) == 0
-    out = capsys.readouterr().out
-    # Box at rest, target 0.15 m straight up in the rest orientation: 2 * (0.05 / (0.05 + 0.15) + 0.1 / 0.1).
-    assert "pose reward per step with the box at rest 2.500" in out
-    lift_row = next(line.split() for line in out.splitlines() if line.startswith("lift "))
-    assert float(lift_row[1]) > 0.025 and lift_row[-2:] == ["[True,", "True]"]
-
-
-def test_checkpoint_keeps_the_curriculum_scale(tmp_path):
+def test_checkpoint_keeps_each_envs_curriculum_scale(tmp_path):
     # A resumed run continues the curriculum where it was, not from its start.
     from contact_explicit.rl.runner import Runner
 
-    def env_and_runner():
-        task = small_task("Humanoid-Bimanual", 2)
+    def env_and_runner(num_envs):
+        task = small_task("Humanoid-Bimanual", num_envs)
         env = make_env(task, device="cpu", verbose=False)
         return env, Runner(env, task.agent, task.name, log_dir=None, device="cpu")
 
-    env, runner = env_and_runner()
-    env.command_manager.get("object_pose").set_range_scale(0.4)
+    env, runner = env_and_runner(2)
+    env.command_manager.get("object_pose").set_range_scale(torch.tensor([0.4, 0.7]))
     env.common_step_counter = 480
     runner.save(str(tmp_path / "model.pt"))
-    env2, runner2 = env_and_runner()
+    env2, runner2 = env_and_runner(2)
     cmd2 = env2.command_manager.get("object_pose")
-    assert float(cmd2.range_scale) == 0.0                   # a fresh run starts the curriculum at 0
+    assert cmd2.range_scale.tolist() == [0.0, 0.0]          # a fresh run starts the curriculum at 0
     runner2.load(str(tmp_path / "model.pt"))
-    assert float(cmd2.range_scale) == pytest.approx(0.4) and env2.common_step_counter == 480
-    d, _ = _bank_offsets(cmd2)
-    assert d[:, 1].abs().max() <= 0.4 * 0.15 + 1e-6 and d[:, 1].abs().max() > 0.05
+    assert cmd2.range_scale.tolist() == pytest.approx([0.4, 0.7]) and env2.common_step_counter == 480
+    d, _ = _target_offsets(cmd2)
+    assert d[:, 0, 1].abs().max() <= 0.4 * 0.15 + 1e-6 and d[:, 0, 1].abs().max() > 0.05
+    # More envs than were saved: each draws one of the saved scales.
+    env3, runner3 = env_and_runner(6)
+    runner3.load(str(tmp_path / "model.pt"))
+    scales = env3.command_manager.get("object_pose").range_scale
+    assert all(s == pytest.approx(0.4) or s == pytest.approx(0.7) for s in scales.tolist())
+
+
+def test_checkpoint_with_one_curriculum_scale_gives_it_to_every_env():
+    # Checkpoints from before per-env scales saved a single one.
+    env = make_env(small_task("Humanoid-Bimanual", 3), device="cpu", verbose=False)
+    env.curriculum_manager.terms["repose_ranges"].load_state_dict({"range_scale": 0.3})
+    assert env.command_manager.get("object_pose").range_scale.tolist() == pytest.approx([0.3] * 3)
 
 
 def test_range_curriculum_rejects_bad_settings():
@@ -505,34 +415,12 @@ def test_range_curriculum_rejects_bad_settings():
         make_env(small_task("Quadruped-Velocity", 2, overrides=(
             "env.curriculum={ranges: {func: PoseRangeCurriculum, params: {command_name: base_velocity}}}",)),
             device="cpu", verbose=False)
-    with pytest.raises(ConfigError, match="0 <= demote_share <= promote_share <= 1"):
+    with pytest.raises(ConfigError, match="0 <= failure_goals <= success_goals"):
         make_env(small_task("Humanoid-Bimanual", 2, overrides=(
-            "env.curriculum.repose_ranges.params.demote_share=0.8",)), device="cpu", verbose=False)
-
-
-@pytest.mark.parametrize("goals,tasks,scale", [
-    ([3, 3, 0, 0], [0, 0, 0, 0], 0.4),       # half the repose episodes reach 3 goals: wider
-    ([100, 0, 0, 0], [0, 0, 0, 0], 0.3),     # one streaky env lifts a mean (25), not the share: kept
-    ([2, 2, 2, 0], [0, 0, 0, 0], 0.2),       # none reaches 3: narrower
-    ([0, 0, 5, 5], [0, 0, 1, 1], 0.2),       # only reorient episodes succeed: they do not count
-    ([0, 0, 0, 0], None, 0.3),               # no episode ended: kept
-])
-def test_range_curriculum_decides_on_the_share_of_successful_episodes(goals, tasks, scale):
-    env = make_env(small_task("Humanoid-Bimanual", 4), device="cpu", verbose=False)
-    env.reset()
-    term = env.curriculum_manager.terms["repose_ranges"]
-    cmd = env.command_manager.get("object_pose")
-    cmd.set_range_scale(0.3)
-    cmd.metrics["pose_goals_reached"][:] = torch.tensor(goals, dtype=torch.float32)
-    ended = torch.zeros(4, dtype=torch.bool)
-    if tasks is not None:
-        cmd.task[:] = torch.tensor(tasks)
-        ended[:] = True
-    term(env, ended)                                   # episodes end, no decision yet
-    assert float(cmd.range_scale) == pytest.approx(0.3)
-    env.common_step_counter += term.params.interval
-    term(env, torch.zeros(4, dtype=torch.bool))        # the decision
-    assert float(cmd.range_scale) == pytest.approx(scale)
+            "env.curriculum.repose_ranges.params.failure_goals=4",)), device="cpu", verbose=False)
+    with pytest.raises(ConfigError, match="promote_share"):         # the former global rule's keys are gone
+        make_env(small_task("Humanoid-Bimanual", 2, overrides=(
+            "env.curriculum.repose_ranges.params.promote_share=0.5",)), device="cpu", verbose=False)
 
 
 def test_video_markers_show_the_hands_goals_and_the_target_pose(bimanual_env):

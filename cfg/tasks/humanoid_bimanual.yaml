@@ -110,12 +110,11 @@ env:
     robot_fell: {func: root_height_below, params: {minimum_height: 0.5}}
 
   curriculum:
-    # Repose targets start as one short lift of the box as it stands (scale 0: 5 cm up, no turn)
-    # and widen to the ranges above while half the repose episodes reach 3 goals (narrower below
-    # a tenth); play.py evaluates the full ranges.
+    # Repose targets start as one short lift of the box as it stands (scale 0: 5 cm up, no turn);
+    # each env's ranges widen by a tenth after a repose episode with 3 goals and narrow after one
+    # with none, up to the ranges above. play.py evaluates the full ranges.
     repose_ranges: {func: PoseRangeCurriculum, params: {command_name: object_pose, start: 0.0, step: 0.1,
-                                                        success_goals: 3.0, promote_share: 0.5, demote_share: 0.1,
-                                                        interval: 240}}
+                                                        success_goals: 3.0, failure_goals: 1.0}}
 
   events:
     object_friction: {func: randomize_friction, mode: startup, params: {friction_range: [1.5, 2.5], geoms: object}}

@@ -24,16 +24,20 @@ def modify_reward_weight(env: "ManagerBasedRlEnv", env_mask: torch.Tensor, term_
 
 
 class PoseRangeCurriculum(ManagerTerm):
-    """Grows the repose target ranges of an object-pose command as the policy reaches its goals.
+    """Grows each environment's repose target ranges as it reaches its goals (a per-environment
+    level, as terrain curricula for legged robots keep one).
 
     Training starts with the ranges shrunk to ``start`` about their points nearest the rest pose
-    (at 0: every target is a short lift of the box as it stands) and moves the scale by ``step``
-    every ``interval`` env steps: up when at least ``promote_share`` of the repose episodes that
-    ended meanwhile reached ``success_goals`` pose goals, down when fewer than ``demote_share``
-    did. A share of episodes, not a mean of goals: with nearly equal targets (a small scale) an
-    env that holds the box near them reaches a goal every step, and a few such envs would lift
-    the mean of all. The decision is made on the device (no host sync in the step). The scale is
-    saved in checkpoints and restored on resume. Play and evaluation drop curricula
+    (at 0: every target is a short lift of the box as it stands). When a repose episode ends, its
+    environment's scale moves up by ``step`` if the episode reached ``success_goals`` pose goals
+    and down by ``step`` if it reached fewer than ``failure_goals``; the next episode's targets are
+    drawn at the new scale. Judging each episode at the scale it ran at matters: a single scale for
+    all environments, decided every few hundred steps on the episodes that ended meanwhile, judges
+    episodes that began up to an episode length (1000 steps) earlier, at the smaller scales of
+    earlier decisions, and so keeps widening past what the policy can do, then narrows as far
+    back: the fifth and seventh sessions' runs swung between 0 and 0.4-0.5 that way. The update
+    is made on the device (no host sync in the step). The logged value is the mean scale; the
+    scales are saved in checkpoints and restored on resume. Play and evaluation drop curricula
     (``play.py``), so they see the task's full ranges.
     """
 
@@ -44,15 +48,11 @@ class PoseRangeCurriculum(ManagerTerm):
         start: float = 0.0
         """Range scale at the start of training (also the lowest it goes)."""
         step: float = 0.1
-        """Change of the scale per decision."""
+        """Change of an environment's scale per repose episode."""
         success_goals: float = 3.0
-        """Pose goals an ended repose episode must reach to count as a success."""
-        promote_share: float = 0.5
-        """Share of successful episodes at or above which the ranges grow ..."""
-        demote_share: float = 0.1
-        """... and below which they shrink."""
-        interval: int = 240
-        """Env steps between decisions."""
+        """Pose goals at or above which an ended repose episode widens its environment's ranges ..."""
+        failure_goals: float = 1.0
+        """... and below which it narrows them (in between: unchanged)."""
 
     def __init__(self, env, cfg, name=""):
         super().__init__(env, cfg, name)
@@ -60,39 +60,34 @@ class PoseRangeCurriculum(ManagerTerm):
         cmd = env.command_manager.get(p.command_name)
         if not hasattr(cmd, "set_range_scale"):
             raise ConfigError(f"{name}.params.command_name: command '{p.command_name}' has no repose ranges to scale")
-        if not (0.0 <= p.start <= 1.0 and p.step > 0 and 0.0 <= p.demote_share <= p.promote_share <= 1.0
-                and p.interval > 0):
-            raise ConfigError(f"{name}.params: need 0 <= start <= 1, step > 0, 0 <= demote_share <= promote_share <= 1 "
-                              f"and interval > 0; got {p}")
+        if not (0.0 <= p.start <= 1.0 and p.step > 0 and 0.0 <= p.failure_goals <= p.success_goals):
+            raise ConfigError(f"{name}.params: need 0 <= start <= 1, step > 0 and 0 <= failure_goals <= success_goals; "
+                              f"got {p}")
         self.command = cmd
         cmd.set_range_scale(p.start)
-        self._successes = torch.zeros((), device=self.device)
-        self._episodes = torch.zeros((), device=self.device)
-        self._last_decision = env.common_step_counter
 
     def state_dict(self) -> dict:
-        return {"range_scale": float(self.command.range_scale)}
+        scale = self.command.range_scale
+        return {"range_scale": float(scale.mean()), "range_scales": scale.cpu().tolist()}
 
     def load_state_dict(self, state: dict) -> None:
-        """Continue at the saved scale (checkpoints keep it, so a resumed run does not start over)."""
-        self.command.set_range_scale(float(state["range_scale"]))
-        self._last_decision = self.env.common_step_counter
+        """Continue at the saved scales (checkpoints keep them, so a resumed run does not start
+        over). A run with another number of environments draws its scales from the saved ones;
+        a checkpoint with one scale for all (before per-environment scales) gives it to all."""
+        cmd = self.command
+        if "range_scales" not in state:
+            cmd.set_range_scale(float(state["range_scale"]))
+            return
+        saved = torch.tensor(state["range_scales"], dtype=torch.float32, device=self.device)
+        if saved.numel() != cmd.num_envs:
+            saved = saved[torch.randint(saved.numel(), (cmd.num_envs,), device=self.device)]
+        cmd.set_range_scale(saved)
 
     def __call__(self, env: "ManagerBasedRlEnv", env_mask: torch.Tensor) -> torch.Tensor:
         p, cmd = self.params, self.command
         ended = env_mask & (cmd.task == 0)
-        self._successes += (ended & (cmd.metrics["pose_goals_reached"] >= p.success_goals)).sum()
-        self._episodes += ended.sum()
-        if env.common_step_counter - self._last_decision >= p.interval:
-            self._last_decision = env.common_step_counter
-            seen = self._episodes > 0                      # no episode ended: keep the scale
-            share = self._successes / self._episodes.clamp(min=1.0)
-            scale = cmd.range_scale
-            wider = (scale + p.step).clamp(max=1.0)
-            narrower = (scale - p.step).clamp(min=p.start)
-            scale = torch.where(seen & (share >= p.promote_share), wider,
-                                torch.where(seen & (share < p.demote_share), narrower, scale))
-            cmd.set_range_scale(scale)
-            self._successes.zero_()
-            self._episodes.zero_()
-        return cmd.range_scale
+        goals = cmd.metrics["pose_goals_reached"]
+        change = torch.where(ended & (goals >= p.success_goals), p.step,
+                             torch.where(ended & (goals < p.failure_goals), -p.step, 0.0))
+        cmd.set_range_scale((cmd.range_scale + change).clamp(min=p.start, max=1.0))
+        return cmd.range_scale.mean()

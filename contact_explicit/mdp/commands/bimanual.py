@@ -104,7 +104,7 @@ class BimanualObjectCommand(ContactGoalBase):
         """Repose targets drawn once from the ranges and then picked at random (>> num_envs)."""
         range_scale: float = 1.0
         """Scale of the repose ranges about their points nearest the rest pose (1: as configured;
-        a curriculum, mdp.PoseRangeCurriculum, grows it during training)."""
+        a curriculum, mdp.PoseRangeCurriculum, sets it per environment during training)."""
         advance_requires_contact: bool = True
         """Contact commands advance only when the hands' contacts equal I_1."""
         goal_requires_contact: bool = True
@@ -209,37 +209,47 @@ class BimanualObjectCommand(ContactGoalBase):
         return self.object.default_pos.expand(n, 3), self.object.default_quat.expand(n, 4)
 
     def _build_target_bank(self, size: int) -> None:
-        """Draw ``size`` repose targets once; each step then picks from them with one gather
-        instead of sampling and composing rotations for every environment."""
+        """Draw ``size`` repose target offsets once; each step then picks from them with one
+        gather instead of sampling the ranges for every environment."""
         lo = torch.cat([self._pos_lo, self._rot_lo])
         hi = torch.cat([self._pos_hi, self._rot_hi])
         self._bank_offsets = torch.rand(size, 6, device=self.device) * (hi - lo) + lo
         """Position offsets and roll-pitch-yaw at range scale 1, (size, 6)."""
         # The point of each range nearest the rest pose: where a shrunk range ends up.
         self._range_origin = torch.clamp(torch.zeros(6, device=self.device), lo, hi)
-        self.range_scale = torch.zeros((), device=self.device)
-        """Current scale of the repose ranges (0-dim tensor; see :meth:`set_range_scale`)."""
+        self.range_scale = torch.zeros(self.num_envs, device=self.device)
+        """Each environment's scale of the repose ranges, (num_envs,) (see :meth:`set_range_scale`)."""
         self.set_range_scale(self.params.range_scale)
 
     def set_range_scale(self, scale: float | torch.Tensor) -> None:
-        """Shrink (scale < 1) the repose ranges about their points nearest the rest pose and
-        rebuild the target bank (a few device ops on the bank: call it per decision, not per
-        step). A number must lie in [0, 1]; a 0-dim tensor (a curriculum's decision, made on the
-        device) is clamped to it, with no host sync."""
+        """Shrink (scale < 1) the repose ranges about their points nearest the rest pose, for all
+        environments (a number or a 0-dim tensor) or each its own (a (num_envs,) tensor); targets
+        drawn from then on use it. A number must lie in [0, 1]; a tensor (a curriculum's decision,
+        made on the device) is clamped to it, with no host sync."""
         if isinstance(scale, torch.Tensor):
             scale = scale.clamp(0.0, 1.0)
         elif not 0.0 <= scale <= 1.0:
             raise ConfigError(f"{self.name}: range scale must be in [0, 1], got {scale}")
-        self.range_scale.copy_(torch.as_tensor(scale, dtype=torch.float32))
-        o = self._range_origin + self.range_scale * (self._bank_offsets - self._range_origin)
-        size = o.shape[0]
-        self._bank_pos = self.object.default_pos + o[:, :3]
-        self._bank_quat = quat_mul(self.object.default_quat.expand(size, 4),
-                                   quat_from_euler_xyz(o[:, 3], o[:, 4], o[:, 5]))
+        self.range_scale.copy_(torch.as_tensor(scale, dtype=torch.float32, device=self.device).expand_as(self.range_scale))
+
+    def _poses_from_offsets(self, o: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """Offsets from the rest pose (M, 6: position, roll-pitch-yaw) as world positions (M, 3)
+        and orientations (M, 4)."""
+        pos = self.object.default_pos + o[:, :3]
+        quat = quat_mul(self.object.default_quat.expand(o.shape[0], 4), quat_from_euler_xyz(o[:, 3], o[:, 4], o[:, 5]))
+        return pos, quat
+
+    def target_bank(self, scale: float = 1.0) -> tuple[torch.Tensor, torch.Tensor]:
+        """Every repose target of the bank at range ``scale``: positions (size, 3) and
+        orientations (size, 4), world frame (for analysis scripts, e.g. benchmarks/bimanual_reach.py)."""
+        return self._poses_from_offsets(self._range_origin + scale * (self._bank_offsets - self._range_origin))
 
     def _repose_target(self) -> tuple[torch.Tensor, torch.Tensor]:
-        idx = torch.randint(self._bank_pos.shape[0], (self.num_envs,), device=self.device)
-        return self._bank_pos[idx], self._bank_quat[idx]
+        """One target per environment from the bank, shrunk by its range scale: positions
+        (num_envs, 3) and orientations (num_envs, 4), world frame."""
+        idx = torch.randint(self._bank_offsets.shape[0], (self.num_envs,), device=self.device)
+        return self._poses_from_offsets(self._range_origin
+                                        + self.range_scale[:, None] * (self._bank_offsets[idx] - self._range_origin))
 
     def _turns_from(self, heading: torch.Tensor) -> torch.Tensor:
         """The rest orientation turned about the vertical by one and by two turns more than
