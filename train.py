@@ -13,6 +13,8 @@ Trailing ``key.path=value`` arguments override any field of the task's YAML.
 from __future__ import annotations
 
 import argparse
+import contextlib
+import signal
 import sys
 from datetime import datetime
 from pathlib import Path
@@ -118,10 +120,11 @@ def train(task, args) -> int:
         print(f"logging to {log_dir}")
     remaining = task.agent.max_iterations - (runner.current_learning_iteration if resume_from else 0)
     try:
-        runner.learn(num_learning_iterations=max(remaining, 0) if resume_from else task.agent.max_iterations,
-                     init_at_random_ep_len=task.agent.init_at_random_ep_len and resume_from is None)
+        with _signals_interrupt():
+            runner.learn(num_learning_iterations=max(remaining, 0) if resume_from else task.agent.max_iterations,
+                         init_at_random_ep_len=task.agent.init_at_random_ep_len and resume_from is None)
     except KeyboardInterrupt:
-        # Ctrl-C (or `timeout -s INT`) keeps the work since the last periodic checkpoint.
+        # Ctrl-C, SIGINT or SIGTERM keeps the work since the last periodic checkpoint.
         if log_dir is None:
             return 130
         path = log_dir / f"model_{runner.current_learning_iteration}.pt"
@@ -134,6 +137,22 @@ def train(task, args) -> int:
     if overflow:
         print(f"warning: {overflow}", file=sys.stderr)
     return 0
+
+
+@contextlib.contextmanager
+def _signals_interrupt():
+    """Make SIGINT and SIGTERM raise KeyboardInterrupt while training, so that both end the run
+    with a checkpoint: a shell starts background jobs (`python train.py ... &`) with SIGINT
+    ignored, and schedulers and `timeout` stop a job with SIGTERM."""
+    def interrupt(signum, frame):
+        raise KeyboardInterrupt(signal.Signals(signum).name)
+
+    previous = {sig: signal.signal(sig, interrupt) for sig in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
 
 
 if __name__ == "__main__":

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 
+import signal
+
 import pytest
 import torch
 
@@ -184,6 +186,33 @@ def test_interrupt_saves_the_last_finished_iteration(tmp_path, capsys):
     assert sorted(p.name for p in run.glob("model_*.pt")) == ["model_0.pt", "model_1.pt"]
     assert torch.load(run / "model_1.pt", weights_only=False)["iter"] == 1
     assert "interrupted: saved" in capsys.readouterr().out
+
+
+def signal_on_step(env, signum: int, n: int = 10):
+    """A reward term that sends this process signal ``signum`` at env step n (a count kept by the
+    env, not by this module: pytest may import this file twice, under two names)."""
+    import os
+
+    if env.common_step_counter == n:
+        os.kill(os.getpid(), signum)
+    return torch.zeros(env.num_envs)
+
+
+@pytest.mark.parametrize("signum,ignored_before", [(signal.SIGTERM, False), (signal.SIGINT, True)])
+def test_sigterm_and_an_ignored_sigint_also_save_the_last_finished_iteration(tmp_path, signum, ignored_before):
+    # SIGTERM is what schedulers send; a background job (`train.py ... &`) starts with SIGINT ignored.
+    before = signal.signal(signal.SIGINT, signal.SIG_IGN if ignored_before else signal.default_int_handler)
+    try:
+        rc = train.main(["--task", "Quadruped-Velocity", "--max_iterations", "50", "--log_root", str(tmp_path), *SMALL,
+                         "agent.save_interval=100",
+                         f"env.rewards.sig={{func: 'tests.test_train:signal_on_step', weight: 1.0, params: {{signum: {int(signum)}}}}}"])
+        assert signal.getsignal(signal.SIGINT) == (signal.SIG_IGN if ignored_before else signal.default_int_handler)
+        assert signal.getsignal(signal.SIGTERM) == signal.SIG_DFL   # restored after training
+    finally:
+        signal.signal(signal.SIGINT, before)
+    assert rc == 130
+    (run,) = (tmp_path / "Quadruped-Velocity").iterdir()
+    assert sorted(p.name for p in run.glob("model_*.pt")) == ["model_0.pt", "model_1.pt"]
 
 
 def test_fused_optimizer_steps_every_parameter_as_the_unfused_one():
