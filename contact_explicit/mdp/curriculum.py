@@ -35,7 +35,7 @@ class PoseRangeCurriculum(ManagerTerm):
     all environments, decided every few hundred steps on the episodes that ended meanwhile, judges
     episodes that began up to an episode length (1000 steps) earlier, at the smaller scales of
     earlier decisions, and so keeps widening past what the policy can do, then narrows as far
-    back: the fifth and seventh sessions' runs swung between 0 and 0.4-0.5 that way. The update
+    back (such a rule swung between 0 and 0.4-0.5 in training; docs/results.md). The update
     is made on the device (no host sync in the step). The logged value is the mean scale; the
     scales are saved in checkpoints and restored on resume. Play and evaluation drop curricula
     (``play.py``), so they see the task's full ranges.
