@@ -376,6 +376,115 @@ def test_range_curriculum_starts_with_a_short_lift_and_moves_each_env_by_its_epi
     assert pos.shape == (4, 3) and torch.allclose(quat.norm(dim=1), torch.ones(4), atol=1e-5)
 
 
+def test_hands_reach_the_repose_contacts_and_the_robot_clears_the_table(bimanual_env):
+    # The task is only learnable if each arm can put its hand on its contact point of the box at
+    # rest (the first scene had the box 9 cm out of reach); checked by IK on the task's model.
+    env = bimanual_env
+    env.reset()
+    mjm, cmd, obj = env.sim.mj_model, env.command_manager.terms["object_pose"], env.objects["object"]
+    data = mujoco.MjData(mjm)
+    data.qpos[:] = env.sim.qpos[0].numpy()
+    mujoco.mj_forward(mjm, data)
+    table, robot_bodies = mjm.geom("table").id, set(range(1, mjm.nbody)) - {mjm.body("object").id}
+    touching = {mjm.geom(g).name for c in data.contact[:data.ncon] for g in (c.geom1, c.geom2)
+                if {c.geom1, c.geom2} & {table} and mjm.geom_bodyid[g] in robot_bodies}
+    assert not touching, f"robot geoms touch the table at the default pose: {touching}"
+    contacts = obj.default_pos + quat_apply(obj.default_quat.expand(2, 4), cmd.local_contacts[0])  # repose, (2, 3)
+    arms = arm_chains(env)
+    names = [[mjm.joint(j).name for j in joints] for joints in arms]
+    assert [len(n) for n in names] == [7, 7] and all(n.startswith("left_") for n in names[0]), names
+    assert all(n.startswith("right_") for n in names[1]), names  # the waist is PD-held, not in the chain
+    for e, joints in enumerate(arms):
+        err = site_ik(mjm, data, env.robot.ee_site_ids[e], joints, contacts[e].numpy().astype(np.float64))
+        assert err < 0.01, f"hand {e} stays {err:.3f} m from its contact point {contacts[e].tolist()}"
+
+
+def test_scripted_squeeze_lifts_and_holds_the_box():
+    # Repose is physically possible: squeeze 4 cm into the side faces, raise 15 cm, hold.
+    hands = ScriptedHands("Humanoid-Bimanual")
+    heights = {}
+    for phase, dy, dz, steps in (("approach", 0.05, 0.0, 50), ("squeeze", -0.04, 0.0, 50), ("lift", -0.04, 0.15, 100),
+                                 ("hold", -0.04, 0.15, 50)):
+        hands.move([[0.0, 0.1 + dy, dz], [0.0, -(0.1 + dy), dz]], steps)
+        heights[phase] = float(hands.obj.pos_w[0, 2]) - hands.rest[2]
+    assert abs(heights["approach"]) < 0.005, heights          # untouched before the squeeze
+    # Lifted (3-8 cm over start-up friction draws: the soft PD lags the targets), then carried for
+    # 1 s without sliding back (tests/test_sim.py measures the slip itself per friction cone).
+    assert heights["lift"] > 0.025 and heights["hold"] > heights["lift"] - 0.01, heights
+    assert hands.env.robot.ee_contact[0].all()
+
+
+def test_the_wrists_hold_a_lifted_box_level():
+    # The grip is rigid: the box turns with the hands. Lifting by hand positions alone lets the
+    # hands pitch with the shoulders and the box with them; the same lift with the hands kept
+    # turned as at the start (IK on position and orientation) keeps it near level.
+    tilts = {}
+    for keep in (False, True):
+        hands = ScriptedHands("Humanoid-Bimanual")
+        for dy, dz, steps in ((0.05, 0.0, 50), (-0.02, 0.0, 50), (-0.02, 0.15, 100), (-0.02, 0.15, 50)):
+            hands.move([[0.0, 0.1 + dy, dz], [0.0, -(0.1 + dy), dz]], steps, keep_orientation=keep)
+        lift = float(hands.obj.pos_w[0, 2]) - hands.rest[2]
+        assert lift > 0.04 and hands.env.robot.ee_contact[0].all(), (keep, lift)
+        tilts[keep] = float(mterms.object_tilt(hands.obj.quat_w)[0])
+    assert tilts[False] > 0.6 and tilts[True] < 0.4, tilts
+
+
+def test_site_ik_reaches_a_position_and_an_orientation():
+    hands = ScriptedHands("Humanoid-Bimanual")
+    mjm, data, site = hands.mjm, mujoco.MjData(hands.mjm), hands.env.robot.ee_site_ids[0]
+    data.qpos[:] = hands.data.qpos
+    mujoco.mj_kinematics(mjm, data)
+    target = data.site_xpos[site] + np.array([0.0, 0.0, 0.08])
+    turned = np.zeros(4)
+    mujoco.mju_mulQuat(turned, np.array([np.cos(0.15), 0.0, np.sin(0.15), 0.0]), hands.start_quats[0])  # 0.3 rad about y
+    err = site_ik(mjm, data, site, arm_chains(hands.env)[0], target, target_quat=turned)
+    now = np.zeros(4)
+    mujoco.mju_mat2Quat(now, data.site_xmat[site])
+    assert err < 0.005 and 2 * np.arccos(min(1.0, abs(float(now @ turned)))) < 0.02
+
+
+def test_scripted_twist_turns_the_box_on_the_table():
+    # Reorient is physically possible from the command's own contact points (both 6.5 cm towards
+    # the robot): press the side faces there, slide the left hand 12 cm towards the robot and the
+    # right hand 12 cm away, let go. Friction turns the box the way the task asks (positive yaw)
+    # by the whole 45 degrees of a hold in one stroke, upright and on the table.
+    hands = ScriptedHands("Humanoid-Bimanual")
+    x_left, x_right = hands.env.command_manager.get("object_pose").local_contacts[1, :, 0].tolist()
+    for dy, dx, steps in ((0.05, 0.0, 50), (-0.04, 0.0, 50), (-0.04, -0.12, 100), (0.06, -0.12, 50)):
+        hands.move([[x_left + dx, 0.1 + dy, 0.0], [x_right - dx, -(0.1 + dy), 0.0]], steps)
+    assert float(yaw_from_quat(hands.obj.quat_w)[0]) > 0.7
+    assert float(mterms.object_tilt(hands.obj.quat_w)[0]) < 0.05
+    assert abs(float(hands.obj.pos_w[0, 2]) - hands.rest[2]) < 0.01
+    assert float((hands.obj.pos_w[0, :2] - torch.tensor(hands.rest[:2])).norm()) < 0.1
+
+
+def test_reach_survey_reports_shares_and_rejects_unknown_terms(capsys):
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+    import bimanual_reach
+
+    assert bimanual_reach.main(["--samples", "2"]) == 0
+    out = capsys.readouterr().out
+    assert "2 repose targets (training ranges): both contact points within 1 cm" in out
+    # The rest floor over the whole bank, whose training ranges give about 0.185 m and 0.573 rad.
+    rest = next(line for line in out.splitlines() if line.startswith("box left at rest"))
+    pos, rot = float(rest.split("position error ")[1].split(" m")[0]), float(rest.split("rotation error ")[1].split(" rad")[0])
+    assert 0.17 < pos < 0.20 and 0.54 < rot < 0.61, rest
+    with pytest.raises(SystemExit):
+        bimanual_reach.main(["--samples", "1", "--action", "legs"])
+    assert "has no action term 'legs'; it has: arms" in capsys.readouterr().err
+
+
+def test_scripted_lift_report(capsys):
+    import scripted_lift
+
+    assert scripted_lift.main(["--lift", "0.15"]) == 0
+    out = capsys.readouterr().out
+    # Box at rest, target 0.15 m straight up in the rest orientation: 2 * (0.05 / (0.05 + 0.15) + 0.1 / 0.1).
+    assert "pose reward per step with the box at rest 2.500" in out
+    lift_row = next(line.split() for line in out.splitlines() if line.startswith("lift "))
+    assert float(lift_row[1]) > 0.025 and lift_row[-2:] == ["[True,", "True]"]
+
+
 def test_checkpoint_keeps_each_envs_curriculum_scale(tmp_path):
     # A resumed run continues the curriculum where it was, not from its start.
     from contact_explicit.rl.runner import Runner
