@@ -1,7 +1,10 @@
 """How a contact-goal policy follows its plan over time: every ``--every`` steps, the mean distance
 of feet to their footholds while wanted and touching, and of the base to the footholds' centre
-(the quantity the progress rule limits), of the base yaw to the plan's reference yaw, and the mean
-plan row reached.
+(the quantity the progress rule limits), of the base yaw to the plan's reference yaw, the mean
+plan row reached, and the contact-plan deviation split into its two kinds: a foot in the air that
+the plan wants down ("missing") and a foot down that the plan wants in the air ("extra"). At the
+end, the deviation by step of the contact command (steps since the plan last advanced): a lag at
+each switch shows as deviation in the first steps.
 
     python benchmarks/plan_tracking.py --task Quadruped-MultiGait --checkpoint checkpoints/Quadruped-MultiGait.pt
 """
@@ -48,14 +51,28 @@ def main(argv=None) -> int:
     g, robot = goals[0], env.robot
     obs = env.reset()
     policy.reset()
-    err_sum = err_n = centre_sum = yaw_sum = 0.0
+    err_sum = err_n = centre_sum = yaw_sum = missing_sum = extra_sum = 0.0
+    # Deviation by step of the contact command: the step index is capped at ``max_k``.
+    max_k = 30
+    since = torch.zeros(env.num_envs, dtype=torch.long, device=env.device)
+    by_step = torch.zeros(max_k + 1, device=env.device)
+    by_step_n = torch.zeros(max_k + 1, device=env.device)
     with torch.inference_mode():
         for t in range(1, args.steps + 1):
-            wanted, location = g.indicator.clone(), g.location.clone()
+            wanted, location, row = g.indicator.clone(), g.location.clone(), g.row.clone()
             centre = location[..., :2].mean(dim=1)
             obs, _, dones, _ = env.step(policy(obs))
             policy.reset(dones)
-            both = wanted & robot.ee_contact
+            contact = robot.ee_contact
+            both = wanted & contact
+            missing_sum += float((wanted & ~contact).float().mean())
+            extra_sum += float((~wanted & contact).float().mean())
+            # The step was taken under command row ``row``; skip envs that were just reset.
+            live = ~dones.bool()
+            k = since.clamp(max=max_k)
+            by_step.index_add_(0, k[live], (wanted != contact).float().mean(dim=1)[live])
+            by_step_n.index_add_(0, k[live], torch.ones_like(k[live], dtype=torch.float))
+            since = torch.where((g.row != row) | dones.bool(), torch.zeros_like(since), since + 1)
             err_sum += float(((location - robot.ee_pos_w).norm(dim=-1) * both).sum())
             err_n += float(both.sum())
             centre_sum += float((robot.root_pos_w[:, :2] - centre).norm(dim=1).mean())
@@ -65,8 +82,15 @@ def main(argv=None) -> int:
             if t % args.every == 0:
                 print(f"steps {t - args.every + 1:4d}-{t:4d}  foot-to-foothold {err_sum / max(err_n, 1):.3f} m  "
                       f"base-to-footholds-centre {centre_sum / args.every:.3f} m  "
-                      f"yaw vs plan {yaw_sum / args.every:.3f} rad  plan row {g.row.float().mean():.1f}")
-                err_sum = err_n = centre_sum = yaw_sum = 0.0
+                      f"yaw vs plan {yaw_sum / args.every:.3f} rad  plan row {g.row.float().mean():.1f}  "
+                      f"Hamming {(missing_sum + extra_sum) / args.every:.3f} (missing {missing_sum / args.every:.3f}, "
+                      f"extra {extra_sum / args.every:.3f})")
+                err_sum = err_n = centre_sum = yaw_sum = missing_sum = extra_sum = 0.0
+    share = by_step_n / by_step_n.sum().clamp(min=1)
+    dev = by_step / by_step_n.clamp(min=1)
+    print("deviation by step of the contact command (step: Hamming, share of steps):")
+    print("  " + "  ".join(f"{k}{'+' if k == max_k else ''}: {float(dev[k]):.2f} ({float(share[k]):.0%})"
+                           for k in range(max_k + 1) if by_step_n[k] > 0))
     return 0
 
 
