@@ -20,6 +20,33 @@ import torch
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 
+class CommandStepProfile:
+    """Contact-plan deviation (share of end-effectors whose contact differs from I_1) by step of
+    the contact command: step 0 is the first env step taken under a command, steps from
+    ``max_step`` on are pooled."""
+
+    def __init__(self, num_envs: int, max_step: int = 30, device: str | torch.device = "cpu"):
+        self.max_step = max_step
+        self.step = torch.zeros(num_envs, dtype=torch.long, device=device)
+        """Steps taken so far under each env's current command, (num_envs,)."""
+        self.deviation_sum = torch.zeros(max_step + 1, device=device)
+        self.count = torch.zeros(max_step + 1, device=device)
+
+    def update(self, wanted: torch.Tensor, contact: torch.Tensor, advanced: torch.Tensor, reset: torch.Tensor) -> None:
+        """One env step: ``wanted`` I_1 it was taken under and ``contact`` after it, (num_envs,
+        num_ee) bool; ``advanced``: the plan moved on in the step, ``reset``: the env was reset in
+        it (its step is not counted: it acted on the previous episode's goals), (num_envs,) bool."""
+        live = ~reset
+        k = self.step.clamp(max=self.max_step)[live]
+        self.deviation_sum.index_add_(0, k, (wanted != contact).float().mean(dim=1)[live])
+        self.count.index_add_(0, k, torch.ones_like(k, dtype=torch.float))
+        self.step = torch.where(advanced | reset, torch.zeros_like(self.step), self.step + 1)
+
+    def result(self) -> tuple[torch.Tensor, torch.Tensor]:
+        """Mean deviation per step and each step's share of all counted steps, (max_step + 1,) each."""
+        return self.deviation_sum / self.count.clamp(min=1), self.count / self.count.sum().clamp(min=1)
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--task", default="Quadruped-MultiGait")
@@ -52,11 +79,7 @@ def main(argv=None) -> int:
     obs = env.reset()
     policy.reset()
     err_sum = err_n = centre_sum = yaw_sum = missing_sum = extra_sum = 0.0
-    # Deviation by step of the contact command: the step index is capped at ``max_k``.
-    max_k = 30
-    since = torch.zeros(env.num_envs, dtype=torch.long, device=env.device)
-    by_step = torch.zeros(max_k + 1, device=env.device)
-    by_step_n = torch.zeros(max_k + 1, device=env.device)
+    profile = CommandStepProfile(env.num_envs, device=env.device)
     with torch.inference_mode():
         for t in range(1, args.steps + 1):
             wanted, location, row = g.indicator.clone(), g.location.clone(), g.row.clone()
@@ -67,12 +90,7 @@ def main(argv=None) -> int:
             both = wanted & contact
             missing_sum += float((wanted & ~contact).float().mean())
             extra_sum += float((~wanted & contact).float().mean())
-            # The step was taken under command row ``row``; skip envs that were just reset.
-            live = ~dones.bool()
-            k = since.clamp(max=max_k)
-            by_step.index_add_(0, k[live], (wanted != contact).float().mean(dim=1)[live])
-            by_step_n.index_add_(0, k[live], torch.ones_like(k[live], dtype=torch.float))
-            since = torch.where((g.row != row) | dones.bool(), torch.zeros_like(since), since + 1)
+            profile.update(wanted, contact, advanced=g.row != row, reset=dones.bool())
             err_sum += float(((location - robot.ee_pos_w).norm(dim=-1) * both).sum())
             err_n += float(both.sum())
             centre_sum += float((robot.root_pos_w[:, :2] - centre).norm(dim=1).mean())
@@ -86,11 +104,10 @@ def main(argv=None) -> int:
                       f"Hamming {(missing_sum + extra_sum) / args.every:.3f} (missing {missing_sum / args.every:.3f}, "
                       f"extra {extra_sum / args.every:.3f})")
                 err_sum = err_n = centre_sum = yaw_sum = missing_sum = extra_sum = 0.0
-    share = by_step_n / by_step_n.sum().clamp(min=1)
-    dev = by_step / by_step_n.clamp(min=1)
+    dev, share = profile.result()
     print("deviation by step of the contact command (step: Hamming, share of steps):")
-    print("  " + "  ".join(f"{k}{'+' if k == max_k else ''}: {float(dev[k]):.2f} ({float(share[k]):.0%})"
-                           for k in range(max_k + 1) if by_step_n[k] > 0))
+    print("  " + "  ".join(f"{k}{'+' if k == profile.max_step else ''}: {float(dev[k]):.2f} ({float(share[k]):.0%})"
+                           for k in range(profile.max_step + 1) if profile.count[k] > 0))
     return 0
 
 

@@ -382,3 +382,30 @@ def test_nominal_footholds_are_the_default_pose_feet(gait_env):
     x, y, z = robot.default_ee_pos_b.unbind(-1)
     assert (x[:2] > 0.1).all() and (x[2:] < -0.1).all() and (y[[0, 2]] > 0).all() and (y[[1, 3]] < 0).all()
     assert (z < -0.2).all()
+
+
+def test_plan_tracking_profile_counts_deviation_by_step_of_the_command():
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+    from plan_tracking import CommandStepProfile
+
+    prof = CommandStepProfile(num_envs=2, max_step=2)
+    T, F = True, False
+    # env 0: one end-effector pair wants [1, 0]; env 1 wants [0, 0].
+    wanted = torch.tensor([[T, F], [F, F]])
+    # step 0 of both commands: env 0 matches, env 1 has one foot down (deviation 0.5).
+    prof.update(wanted, torch.tensor([[T, F], [T, F]]), advanced=torch.tensor([F, F]), reset=torch.tensor([F, F]))
+    # step 1: env 0 has both wrong (1.0) and advances; env 1 is reset (not counted, restarts at 0).
+    prof.update(wanted, torch.tensor([[F, T], [T, T]]), advanced=torch.tensor([T, F]), reset=torch.tensor([F, T]))
+    # step 0 again for both: env 0 half wrong (0.5), env 1 right (0).
+    prof.update(wanted, torch.tensor([[T, T], [F, F]]), advanced=torch.tensor([F, F]), reset=torch.tensor([F, F]))
+    # steps 1, 2 and 3 (3 pooled with 2): env 0 right, then half wrong twice; env 1 right throughout.
+    prof.update(wanted, torch.tensor([[T, F], [F, F]]), advanced=torch.tensor([F, F]), reset=torch.tensor([F, F]))
+    prof.update(wanted, torch.tensor([[F, F], [F, F]]), advanced=torch.tensor([F, F]), reset=torch.tensor([F, F]))
+    prof.update(wanted, torch.tensor([[F, F], [F, F]]), advanced=torch.tensor([F, F]), reset=torch.tensor([F, F]))
+    dev, share = prof.result()
+    # step 0: (0 + 0.5 + 0.5 + 0) / 4; step 1: env 0's 1.0, then 0 and 0 -> 1/3; step 2+: 0.5, 0, 0.5, 0 -> 0.25.
+    assert torch.allclose(dev, torch.tensor([0.25, 1 / 3, 0.25]))
+    assert torch.allclose(share, torch.tensor([4, 3, 4]) / 11)
