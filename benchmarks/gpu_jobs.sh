@@ -6,10 +6,13 @@
 #
 #   bash benchmarks/gpu_jobs.sh SECONDS "TASK NUM_ENVS [key=value ...]" ["TASK NUM_ENVS ..." ...]
 #
-# Each job resumes from $STATE/TASK.pt when an earlier call on the same (warm) machine left one
-# there, else from $INIT/TASK.pt when INIT names a folder that has one (e.g. INIT=checkpoints for
-# the committed checkpoints), else starts fresh; it leaves its newest checkpoint in $STATE/TASK.pt
-# for the next call. STATE defaults to /tmp/ce_state (/tmp survives between calls while warm).
+# A job is named by its task, or TASK.LABEL to run one task in several variants at once, e.g.
+# "Quadruped-MultiGait.delta005 8192 env.commands.contact_goal.params.delta=0.05"; its files carry
+# that name. Each job resumes from $STATE/NAME.pt when an earlier call on the same (warm) machine
+# left one there, else from $INIT/NAME.pt or $INIT/TASK.pt when INIT names a folder that has one
+# (e.g. INIT=checkpoints for the committed checkpoints), else starts fresh; it leaves its newest
+# checkpoint in $STATE/NAME.pt for the next call. STATE defaults to /tmp/ce_state (/tmp survives
+# between calls while warm).
 set -uo pipefail
 # Precompiled warp kernels, when carried (benchmarks/warp_aot.py).
 source "$(dirname "$0")/gpu_kernels.sh"
@@ -17,29 +20,30 @@ SECONDS_BUDGET=$1; shift
 OUT=${OUT:-out}; STATE=${STATE:-/tmp/ce_state}; INIT=${INIT:-}
 mkdir -p "$OUT" "$STATE"
 HERE=$(cd "$(dirname "$0")" && pwd)
-PIDS=(); TASKS=()
+PIDS=(); NAMES=()
 for JOB in "$@"; do
   read -r -a ARGS <<< "$JOB"
-  TASK=${ARGS[0]}; TASKS+=("$TASK")
+  NAME=${ARGS[0]}; TASK=${NAME%%.*}; NAMES+=("$NAME")
   RESUME=""
-  if [ -f "$STATE/$TASK.pt" ]; then RESUME="$STATE/$TASK.pt"
+  if [ -f "$STATE/$NAME.pt" ]; then RESUME="$STATE/$NAME.pt"
+  elif [ -n "$INIT" ] && [ -f "$INIT/$NAME.pt" ]; then RESUME="$INIT/$NAME.pt"
   elif [ -n "$INIT" ] && [ -f "$INIT/$TASK.pt" ]; then RESUME="$INIT/$TASK.pt"; fi
-  echo "job $TASK: ${ARGS[*]:1} resume=${RESUME:-none}"
-  rm -rf "$STATE/run_$TASK"
+  echo "job $NAME: ${ARGS[*]:1} resume=${RESUME:-none}"
+  rm -rf "$STATE/run_$NAME"
   # Jobs resuming from $STATE read the checkpoint before writing a new one under their own folder.
-  OUT="$STATE/run_$TASK" RESUME="$RESUME" bash "$HERE/gpu_train_eval.sh" "$TASK" "${ARGS[1]}" \
-    "$SECONDS_BUDGET" 0 "${ARGS[@]:2}" > "$STATE/job_$TASK.txt" 2>&1 &
+  OUT="$STATE/run_$NAME" RESUME="$RESUME" bash "$HERE/gpu_train_eval.sh" "$TASK" "${ARGS[1]}" \
+    "$SECONDS_BUDGET" 0 "${ARGS[@]:2}" > "$STATE/job_$NAME.txt" 2>&1 &
   PIDS+=($!)
 done
 for PID in "${PIDS[@]}"; do wait "$PID"; done
-for TASK in "${TASKS[@]}"; do
-  RUN="$STATE/run_$TASK"
-  echo "== $TASK"; tail -8 "$STATE/job_$TASK.txt"
+for NAME in "${NAMES[@]}"; do
+  TASK=${NAME%%.*}; RUN="$STATE/run_$NAME"
+  echo "== $NAME"; tail -8 "$STATE/job_$NAME.txt"
   if [ -f "$RUN/$TASK.pt" ]; then
-    mv "$RUN/$TASK.pt" "$STATE/$TASK.pt" && cp "$STATE/$TASK.pt" "$OUT/$TASK.pt"
+    mv "$RUN/$TASK.pt" "$STATE/$NAME.pt" && cp "$STATE/$NAME.pt" "$OUT/$NAME.pt"
     # The networks alone (a third of the size): small enough to carry to a fresh machine.
     python -c "import sys; from contact_explicit.rl.runner import save_slim_checkpoint as s; s(*sys.argv[1:])" \
-      "$STATE/$TASK.pt" "$OUT/$TASK.slim.pt"
+      "$STATE/$NAME.pt" "$OUT/$NAME.slim.pt"
   fi
 done
 # Logs of every job (progress lines, tensorboard events) in one file.
