@@ -54,7 +54,8 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument("--save_slim", default=None, metavar="FILE",
                    help="write the checkpoint to FILE without optimizer state, on the CPU (the form to commit)")
     p.add_argument("overrides", nargs="*", help="config overrides key.path=value")
-    return p.parse_args(argv)
+    # Flags and key=value overrides in any order (parse_args stops the overrides at the first flag).
+    return p.parse_intermixed_args(argv)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -40,7 +40,8 @@ def parse_args(argv=None):
     p.add_argument("--log_root", default="logs", help="root folder of run logs (default logs)")
     p.add_argument("--run_name", default="", help="suffix of the run folder name")
     p.add_argument("overrides", nargs="*", help="config overrides key.path=value")
-    return p.parse_args(argv)
+    # Flags and key=value overrides in any order (parse_args stops the overrides at the first flag).
+    return p.parse_intermixed_args(argv)
 
 
 def latest_checkpoint(task_dir: Path) -> Path:

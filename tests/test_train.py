@@ -292,3 +292,18 @@ def test_training_with_the_vectorised_split_matches_rsl_rls_exactly():
 
     ours, theirs = trained(True), trained(False)
     assert all(torch.equal(a, b) for a, b in zip(ours, theirs))
+
+
+def test_overrides_and_flags_mix_in_any_order():
+    # With parse_args, an override after a flag that follows other overrides was rejected
+    # ("unrecognized arguments").
+    args = train.parse_args(["--task", "Quadruped-Velocity", "env.sim.iterations=5", "--num_envs", "8",
+                             "agent.save_interval=50", "--device", "cpu"])
+    assert args.overrides == ["env.sim.iterations=5", "agent.save_interval=50"]
+    assert (args.num_envs, args.device) == (8, "cpu")
+    import play
+
+    args = play.parse_args(["--task", "Quadruped-Velocity", "a.b=1", "--steps", "3", "c.d=2", "--random"])
+    assert args.overrides == ["a.b=1", "c.d=2"] and args.steps == 3 and args.random
+    with pytest.raises(SystemExit):
+        play.parse_args(["--task", "Quadruped-Velocity", "--random", "--checkpoint", "x.pt"])
