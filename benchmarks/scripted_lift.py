@@ -90,7 +90,8 @@ def main(argv=None) -> int:
     p.add_argument("--task", default="Humanoid-Bimanual-Repose")
     p.add_argument("--lift", type=float, default=0.15, help="hand lift and target height above rest (m)")
     p.add_argument("--squeeze", type=float, default=0.04, help="hand targets this far inside the faces (m)")
-    p.add_argument("--grip_height", type=float, default=0.0, help="hand targets this far above the box's centre (m)")
+    p.add_argument("--grip_height", type=float, default=None,
+                   help="hand targets this far above the box's centre (m); default: the task's repose contacts")
     p.add_argument("--keep_orientation", action="store_true", help="IK also keeps the hands turned as at the start")
     p.add_argument("overrides", nargs="*", help="config overrides key.path=value")
     args = p.parse_args(argv)
@@ -103,6 +104,7 @@ def main(argv=None) -> int:
     pose_cfg = env.reward_manager.cfgs["object_pose"]
     target = torch.tensor(hands.rest, dtype=torch.float32) + torch.tensor([0.0, 0.0, args.lift])
     half = 0.5 * float(env.objects["object"].cfg.size[1])
+    grip = cmd.params.repose_contacts[0].origin[2] if args.grip_height is None else args.grip_height
 
     def pin_target():  # the command would draw its own targets; keep this one
         cmd.target_pos[:] = target
@@ -113,14 +115,15 @@ def main(argv=None) -> int:
 
     pin_target()
     at_rest = pose_reward()
-    print(f"{args.task}: target {args.lift:.2f} m above the box's rest pose, rest orientation; "
+    print(f"{args.task}: target {args.lift:.2f} m above the box's rest pose, rest orientation, grip {grip:.2f} m "
+          f"above its centre; "
           f"pose reward per step with the box at rest {at_rest:.3f} (weight included)")
     print(f"{'phase':10s} {'lift (m)':>9s} {'tilt (rad)':>10s} {'pos err (m)':>11s} {'rot err (rad)':>13s} "
           f"{'pose reward':>11s} {'hands on box':>12s}")
     sq = args.squeeze
     for phase, dy, dz, steps in (("approach", 0.05, 0.0, 50), ("squeeze", -sq, 0.0, 50), ("lift", -sq, args.lift, 100),
                                  ("hold", -sq, args.lift, 100)):
-        z = dz + args.grip_height
+        z = dz + grip
         hands.move([[0.0, half + dy, z], [0.0, -(half + dy), z]], steps, each_step=pin_target,
                    keep_orientation=args.keep_orientation)
         lift = float(hands.obj.pos_w[0, 2]) - hands.rest[2]

@@ -61,9 +61,9 @@ def test_box_face_points_for_the_hands(bimanual_env):
     pts = contact_locations(ObjectCfg(), np.zeros((2, 3)), np.array([[0, 1, 0], [0, -1, 0]]), 0.005)
     assert np.allclose(pts, [[0, 0.105, 0], [0, -0.105, 0]], atol=1e-9)
     # The command's locations are where the hands' sites (sphere centres, r 0.035) are when the
-    # hands touch those points: repose on the faces' centres, reorient 6.5 cm towards the robot.
+    # hands touch those points: repose 4 cm above the faces' centres, reorient 6.5 cm towards the robot.
     local = bimanual_env.command_manager.get("object_pose").local_contacts
-    assert torch.allclose(local[0], torch.tensor([[0.0, 0.14, 0.0], [0.0, -0.14, 0.0]]), atol=1e-6)
+    assert torch.allclose(local[0], torch.tensor([[0.0, 0.14, 0.04], [0.0, -0.14, 0.04]]), atol=1e-6)
     assert torch.allclose(local[1], torch.tensor([[-0.065, 0.14, 0.0], [-0.065, -0.14, 0.0]]), atol=1e-6)
 
 
@@ -427,6 +427,23 @@ def test_the_wrists_hold_a_lifted_box_level():
         assert lift > 0.04 and hands.env.robot.ee_contact[0].all(), (keep, lift)
         tilts[keep] = float(mterms.object_tilt(hands.obj.quat_w)[0])
     assert tilts[False] > 0.6 and tilts[True] < 0.4, tilts
+
+
+def test_a_grip_above_the_centre_of_mass_lifts_the_box_level():
+    # Two point contacts leave the box free to turn about the line between them. Gripped at the
+    # centre of mass it tips as it is lifted; gripped at the repose contacts (4 cm above) it hangs
+    # level below them. Same lift (hands kept turned as at the start), grip height the only change.
+    cmd_grip = ScriptedHands("Humanoid-Bimanual").env.command_manager.get("object_pose").params.repose_contacts
+    assert cmd_grip[0].origin[2] == cmd_grip[1].origin[2] == 0.04
+    tilts = {}
+    for grip in (0.0, 0.04):
+        hands = ScriptedHands("Humanoid-Bimanual")
+        for dy, dz, steps in ((0.05, 0.0, 50), (-0.02, 0.0, 50), (-0.02, 0.12, 100), (-0.02, 0.12, 50)):
+            hands.move([[0.0, 0.1 + dy, grip + dz], [0.0, -(0.1 + dy), grip + dz]], steps, keep_orientation=True)
+        lift = float(hands.obj.pos_w[0, 2]) - hands.rest[2]
+        assert lift > 0.05, (grip, lift)
+        tilts[grip] = float(mterms.object_tilt(hands.obj.quat_w)[0])
+    assert tilts[0.0] > 0.15 and tilts[0.04] < 0.06, tilts
 
 
 def test_site_ik_reaches_a_position_and_an_orientation():

@@ -44,6 +44,11 @@ env:
         contact_offset: 0.005
         pos_range: {x: [0.0, 0.1], y: [-0.15, 0.15], z: [0.05, 0.25]}
         rot_range: {roll: [-0.6, 0.6], pitch: [-0.6, 0.6], yaw: [-0.6, 0.6]}
+        # Repose grips 4 cm above the box's centre. Two point contacts let the box turn freely about
+        # the line between them: through the centre of mass it tips at the first clumsy lift (0.27
+        # rad for a scripted 12 cm lift), above it the box hangs level like a pendulum (0.02 rad).
+        repose_contacts: [{origin: [0.0, 0.0, 0.04], direction: [0.0, 1.0, 0.0]},
+                          {origin: [0.0, 0.0, 0.04], direction: [0.0, -1.0, 0.0]}]
         reorient_angle: 0.785398
         pos_threshold: 0.05
         rot_threshold: 0.2
@@ -89,8 +94,11 @@ env:
     # rather than 0.02 keeps a usable slope at the box's resting distance from a target (~0.19 m
     # on average): lifting it to 0.05 m pays 0.29 per step more than leaving it, against 0.19 with
     # c = eps = 0.02; weight 2 lifts that above the noise of the hold and regulariser terms.
+    # c_rot = eps_rot = 0.3 rather than 0.1: a first lift tilts the box a little, and under the
+    # sharper 0.1 / (0.1 + dtheta) those few hundredths of a radian cost more than the lift earns
+    # (benchmarks/scripted_lift.py; docs/results.md, tenth session).
     object_pose: {func: object_pose_tracking, weight: 2.0,
-                  params: {command_name: object_pose, c_pos: 0.05, eps_pos: 0.05, c_rot: 0.1, eps_rot: 0.1}}
+                  params: {command_name: object_pose, c_pos: 0.05, eps_pos: 0.05, c_rot: 0.3, eps_rot: 0.3}}
     reach: {func: contact_reach, weight: 1.0, params: {command_name: object_pose, sigma: 0.2}}
     hold: {func: contact_hold, weight: 1.0, params: {command_name: object_pose, sigma: 0.2, alpha_hold: 1.0}}
     detach: {func: contact_detach, weight: 1.0, params: {command_name: object_pose}}
