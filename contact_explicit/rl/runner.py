@@ -132,7 +132,8 @@ class Runner(OnPolicyRunner):
             # outside the env step).
             curricula = "".join(f"  {name} {float(value):.2f}" for name, value in self.env.curriculum_manager.state.items()
                                 if isinstance(value, (int, float)) or (isinstance(value, torch.Tensor) and value.numel() == 1))
-            print(f"[{self.task_name}] it {it + 1}/{total}  {fps / 1e3:.0f}k steps/s "
+            rate = f"{fps / 1e3:.0f}k" if fps >= 1e4 else f"{fps:.0f}"  # CPU runs make a few hundred
+            print(f"[{self.task_name}] it {it + 1}/{total}  {rate} steps/s "
                   f"(collect {kw['collect_time']:.2f} s, learn {kw['learn_time']:.2f} s)  reward {rew:.2f}  "
                   f"ep len {length:.0f}  ent coef {kw['loss_dict'].get('entropy_coef', float('nan')):.4f}"
                   f"{curricula}  eta {eta / 60:.1f} min", flush=True)
