@@ -433,11 +433,13 @@ def test_a_grip_above_the_centre_of_mass_lifts_the_box_level():
     # Two point contacts leave the box free to turn about the line between them. Gripped at the
     # centre of mass it tips as it is lifted; gripped at the repose contacts (4 cm above) it hangs
     # level below them. Same lift (hands kept turned as at the start), grip height the only change.
-    cmd_grip = ScriptedHands("Humanoid-Bimanual").env.command_manager.get("object_pose").params.repose_contacts
-    assert cmd_grip[0].origin[2] == cmd_grip[1].origin[2] == 0.04
     tilts = {}
-    for grip in (0.0, 0.04):
+    for grip in (0.0, None):
         hands = ScriptedHands("Humanoid-Bimanual")
+        if grip is None:  # the task's repose contacts
+            contacts = hands.env.command_manager.get("object_pose").params.repose_contacts
+            assert contacts[0].origin[2] == contacts[1].origin[2] == 0.04
+            grip = 0.04
         for dy, dz, steps in ((0.05, 0.0, 50), (-0.02, 0.0, 50), (-0.02, 0.12, 100), (-0.02, 0.12, 50)):
             hands.move([[0.0, 0.1 + dy, grip + dz], [0.0, -(0.1 + dy), grip + dz]], steps, keep_orientation=True)
         lift = float(hands.obj.pos_w[0, 2]) - hands.rest[2]
