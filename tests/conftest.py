@@ -2,10 +2,16 @@
 
 from __future__ import annotations
 
+import sys
+from pathlib import Path
+
 import pytest
 
 from contact_explicit.rl.runner import make_env
 from contact_explicit.tasks import load_task
+
+# The benchmark scripts (benchmarks/*.py) are tested as modules: importable from every test.
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
 
 
 def small_task(name: str = "Quadruped-Velocity", num_envs: int = 4, overrides: tuple[str, ...] = ()):

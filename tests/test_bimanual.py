@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import math
-import sys
-from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -26,8 +24,7 @@ from contact_explicit.utils.math import (
 )
 from tests.conftest import small_task, train_and_play
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
-from scripted_lift import ScriptedHands, arm_chains  # noqa: E402
+from scripted_lift import ScriptedHands, arm_chains
 
 SHAPES = [("cuboid", [0.2, 0.2, 0.23]), ("cylinder", [0.06, 0.2]), ("sphere", [0.07])]
 
@@ -478,7 +475,6 @@ def test_scripted_twist_turns_the_box_on_the_table():
 
 
 def test_reach_survey_reports_shares_and_rejects_unknown_terms(capsys):
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
     import bimanual_reach
 
     assert bimanual_reach.main(["--samples", "2"]) == 0

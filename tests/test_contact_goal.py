@@ -385,10 +385,6 @@ def test_nominal_footholds_are_the_default_pose_feet(gait_env):
 
 
 def test_plan_tracking_profile_counts_deviation_by_step_of_the_command():
-    import sys
-    from pathlib import Path
-
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
     from plan_tracking import CommandStepProfile
 
     prof = CommandStepProfile(num_envs=2, max_step=2)

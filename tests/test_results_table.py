@@ -3,13 +3,10 @@
 from __future__ import annotations
 
 import json
-import sys
-from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
-import results_table  # noqa: E402
+import results_table
 
 
 def test_rows_per_group_then_all(tmp_path, capsys):

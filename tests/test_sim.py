@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import copy
 import re
-import sys
-from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -18,7 +16,6 @@ from contact_explicit.sim.objects import ObjectCfg, TableCfg
 from contact_explicit.sim.scene import ContactSensorCfg
 from contact_explicit.utils.config import ConfigError
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
 import grasp_slip
 
 

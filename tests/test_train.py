@@ -264,10 +264,6 @@ def test_runner_selects_the_trajectory_split():
 
 
 def test_split_benchmark_reports_identical_outputs(capsys):
-    import sys
-    from pathlib import Path
-
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
     import trajectory_split
 
     assert trajectory_split.main(["--num_envs", "64", "--steps", "8", "--episode_steps", "3", "--reps", "1",
