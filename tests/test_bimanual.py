@@ -579,3 +579,41 @@ def test_a_scripted_lift_reaches_the_curriculums_first_goals_but_not_the_full_ra
         # Hold commands of 1-1.5 s: at most one goal per command.
         assert goals[scale] <= int(cmd.row[0]) - 1, (goals, int(cmd.row[0]))
     assert goals[1.0] < 3 <= goals[0.0], goals
+
+
+def test_reset_with_the_hands_on_the_object_holds_them_there():
+    # A share of the resets start with both hands on their repose contact points, pressing, and
+    # the arm targets hold them there against gravity: the envs drawn keep both hands on the box
+    # for 50 steps of an action that keeps the target; the others start at the default pose.
+    torch.manual_seed(1)
+    env = make_env(small_task("Humanoid-Bimanual-Repose", 4, (
+        "env.events.hands_on_object={func: ResetHandsOnObject, mode: reset, params: {fraction: 0.5}}",)),
+        device="cpu", verbose=False)
+    env.reset()
+    cmd, obj = env.command_manager.terms["object_pose"], env.objects["object"]
+    arms, event = env.action_manager.terms["arms"], env.event_manager.terms["hands_on_object"]
+    touching = obj.default_pos + quat_apply(obj.default_quat.expand(2, 4), cmd.local_contacts[0]) \
+        - torch.tensor([[0.0, 0.005, 0.0], [0.0, -0.005, 0.0]])        # less contact_offset, along the normals
+    at_grasp = (env.robot.ee_pos_w - touching).norm(dim=-1).amax(dim=1) < 0.01     # (num_envs,)
+    at_default = (env.robot.joint_pos[:, arms.joint_ids] - arms.offset).abs().amax(dim=1) < 1e-6
+    assert at_grasp.any() and at_default.any() and bool((at_grasp ^ at_default).all()), (at_grasp, at_default)
+    assert torch.allclose(arms.target[at_grasp], event.grasp_target.expand(int(at_grasp.sum()), -1))
+    assert torch.allclose(arms.target[at_default], arms.offset.expand(int(at_default.sum()), -1))
+    hold = (arms.target - arms.offset) / arms.params.scale
+    for _ in range(50):
+        env.step(hold)
+    assert bool(env.robot.ee_contact[at_grasp].all()), env.robot.ee_contact
+    assert not bool(env.robot.ee_contact[at_default].any()), env.robot.ee_contact
+    lifted = env.robot.ee_pos_w[at_grasp, :, 2] - touching[:, 2]
+    assert bool((lifted.abs() < 0.02).all()), lifted                  # no sag out of the grip
+
+
+def test_reset_with_the_hands_on_the_object_rejects_bad_settings():
+    with pytest.raises(ConfigError, match=r"fraction must be in \[0, 1\], got 1.5"):
+        make_env(small_task("Humanoid-Bimanual-Repose", 2, (
+            "env.events.hands_on_object={func: ResetHandsOnObject, mode: reset, params: {fraction: 1.5}}",)),
+            device="cpu", verbose=False)
+    with pytest.raises(ConfigError, match="unknown action term 'legs'; terms: arms"):
+        make_env(small_task("Humanoid-Bimanual-Repose", 2, (
+            "env.events.hands_on_object={func: ResetHandsOnObject, mode: reset, params: {action_name: legs}}",)),
+            device="cpu", verbose=False)

@@ -216,9 +216,10 @@ class ManagerBasedRlEnv(VecEnv):
         robot.write_joint_state(env_mask, robot.default_joint_pos.expand(n, -1), zero_joints)
         for obj in self.objects.values():
             obj.write_state(env_mask, obj.default_pos.expand(n, 3), obj.default_quat.expand(n, 4))
+        # Actions reset first: a reset event may start an action term elsewhere (e.g. a held pose).
+        self.action_manager.reset(env_mask)
         self.event_manager.apply("reset", env_mask)
         self.sim.forward()
-        self.action_manager.reset(env_mask)
         self.command_manager.reset(env_mask)
         self.reward_manager.reset(env_mask)
         self.event_manager.reset(env_mask)

@@ -64,3 +64,9 @@ class JointPositionAction(ActionTerm):
 
     def reset(self, env_mask: torch.Tensor) -> None:
         self.target.copy_(torch.where(env_mask[:, None], self.offset, self.target))
+
+    def start_at(self, env_mask: torch.Tensor, target: torch.Tensor) -> None:
+        """Start the (filtered) target at ``target`` (action_dim,) or (num_envs, action_dim) where
+        ``env_mask`` is set: for reset events that set a pose to be held, not sprung out of (the
+        action manager resets before the reset events run)."""
+        self.target.copy_(torch.where(env_mask[:, None], target, self.target))

@@ -5,11 +5,14 @@ Object-pose goals come from a :class:`~contact_explicit.mdp.commands.BimanualObj
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import torch
 
+from contact_explicit.managers.manager_base import ManagerTerm
 from contact_explicit.mdp.commands.bimanual import BimanualObjectCommand
+from contact_explicit.utils.config import ConfigError
 from contact_explicit.utils.math import quat_apply, quat_apply_inverse, quat_conjugate, quat_mul
 
 if TYPE_CHECKING:
@@ -122,3 +125,95 @@ def object_tipped(env: "ManagerBasedRlEnv", max_tilt: float, max_lift: float = 0
     obj = _object(env, object_name)
     low = obj.pos_w[:, 2] < obj.default_pos[2] + max_lift
     return low & (object_tilt(obj.quat_w) > max_tilt)
+
+
+# Events --------------------------------------------------------------------------------
+
+
+class ResetHandsOnObject(ManagerTerm):
+    """Reset event: a share of the resets start with both hands touching the object at their
+    repose contact points (the object at rest, the hands pressing), not at the default pose. A
+    first lift needs the hands on the object before any lift pays; starting some episodes there
+    lets the policy meet that state from the first iterations. The arm action's target starts at
+    the grasp plus the gravity sag of the soft arm PD (tau_gravity / kp), so the hands stay put
+    until the policy's own actions take over through the action filter.
+
+    The arm pose is solved once, by inverse kinematics in plain MuJoCo on the scene at its default
+    state, for the hand sites just touching (the contact points less the command's
+    ``contact_offset``) and, for the target, ``squeeze`` further in; resets write both to the drawn
+    envs without leaving the device.
+    """
+
+    @dataclass
+    class Params:
+        command_name: str = "object_pose"
+        """Object-pose command whose repose contact points the hands start at."""
+        action_name: str = "arms"
+        """Action term whose joints are set (the other joints keep their reset values)."""
+        fraction: float = 0.5
+        """Share of resets that start with the hands on the object, in [0, 1]."""
+        squeeze: float = 0.02
+        """The held target puts the hand sites this far (m) inside the faces, so the PD presses."""
+        max_error: float = 0.02
+        """Largest distance (m) the IK may leave between a hand and its point; farther is a config error."""
+
+    def __init__(self, env: "ManagerBasedRlEnv", cfg, name: str = ""):
+        super().__init__(env, cfg, name)
+        p = self.params
+        if not 0.0 <= p.fraction <= 1.0:
+            raise ConfigError(f"{name}.params.fraction must be in [0, 1], got {p.fraction}")
+        self.joint_ids: torch.Tensor | None = None
+        """Joints of the action term, (num_arm_joints,); with ``grasp_pos`` solved at the first
+        reset (the event manager is built before the action manager)."""
+        self.grasp_pos: torch.Tensor | None = None
+        """The grasp's positions of those joints, (num_arm_joints,)."""
+        self.grasp_target: torch.Tensor | None = None
+        """The actuator targets that hold the grasp against gravity, (num_arm_joints,)."""
+
+    def _solve(self) -> None:
+        """The grasp, by IK from env 0's state just after its first reset (the scene's default state)."""
+        import mujoco
+
+        from contact_explicit.sim.kinematics import chain_joints, site_ik
+
+        env, p = self.env, self.params
+        if p.action_name not in env.action_manager.terms:
+            raise ConfigError(f"{self.name}.params.action_name: unknown action term '{p.action_name}'; "
+                              f"terms: {', '.join(env.action_manager.terms)}")
+        self.joint_ids = torch.as_tensor(env.action_manager.terms[p.action_name].joint_ids, device=self.device)
+        cmd = _pose_cmd(env, p.command_name)
+        mjm, robot, obj = env.sim.mj_model, env.robot, cmd.object
+        data = mujoco.MjData(mjm)
+        data.qpos[:] = env.sim.qpos[0].cpu().numpy()
+        driven = [int(mjm.joint(robot.joint_names[j]).id) for j in self.joint_ids.tolist()]
+        qadr, dadr = mjm.jnt_qposadr[driven], mjm.jnt_dofadr[driven]
+        normals = torch.tensor([r.direction for r in cmd.params.repose_contacts], dtype=torch.float32)
+        normals = normals / normals.norm(dim=-1, keepdim=True)                 # (num_ee, 3), outward
+        just_touching = cmd.local_contacts[0].cpu() - cmd.params.contact_offset * normals   # repose, object frame
+
+        def arm_pose(inset: float):
+            """Arm joint positions with the hand sites ``inset`` inside the just-touching points."""
+            local = just_touching - inset * normals
+            pos = obj.default_pos.cpu()[None] + quat_apply(obj.default_quat.cpu().expand(len(local), 4), local)
+            for e, site in enumerate(robot.ee_site_ids):
+                err = site_ik(mjm, data, site, chain_joints(mjm, site, driven), pos[e].double().numpy())
+                if err > p.max_error:
+                    raise ConfigError(f"{self.name}: the hands cannot reach their repose contact points (hand {e} "
+                                      f"stays {err:.3f} m away, max_error {p.max_error}); move the object or the contacts")
+            return data.qpos[qadr].copy()
+
+        self.grasp_pos = torch.tensor(arm_pose(0.0), dtype=torch.float32, device=self.device)
+        squeezed = arm_pose(p.squeeze)
+        data.qvel[:] = 0.0
+        mujoco.mj_forward(mjm, data)
+        kp = mjm.actuator_gainprm[env.action_manager.terms[p.action_name].actuator_ids, 0]
+        self.grasp_target = torch.tensor(squeezed + data.qfrc_bias[dadr] / kp, dtype=torch.float32, device=self.device)
+
+    def __call__(self, env: "ManagerBasedRlEnv", env_mask: torch.Tensor) -> None:
+        if self.grasp_pos is None:
+            self._solve()   # once: a host copy at the first reset, none after
+        drawn = env_mask & (torch.rand(env.num_envs, device=self.device) < self.params.fraction)
+        pos = env.robot.joint_pos.clone()
+        pos[:, self.joint_ids] = self.grasp_pos
+        env.robot.write_joint_state(drawn, pos, env.robot.joint_vel.clone())
+        env.action_manager.terms[self.params.action_name].start_at(drawn, self.grasp_target)
