@@ -22,7 +22,7 @@ import torch
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from contact_explicit.sim.kinematics import chain_joints, site_ik  # noqa: E402
+from contact_explicit.sim.kinematics import chain_joints, gravity_held_targets, site_ik  # noqa: E402
 
 
 def driven_joints(env, action: str = "arms") -> list[int]:
@@ -74,10 +74,7 @@ class ScriptedHands:
         for e, (site, joints, offset) in enumerate(zip(self.env.robot.ee_site_ids, self._chains, hand_offsets)):
             site_ik(mjm, data, site, joints, self.rest + offset,
                     target_quat=self.start_quats[e] if keep_orientation else None)
-        data.qvel[:] = 0.0
-        mujoco.mj_forward(mjm, data)
-        kp = mjm.actuator_gainprm[arms.actuator_ids, 0]
-        q = data.qpos[mjm.jnt_qposadr[self._driven]] + data.qfrc_bias[mjm.jnt_dofadr[self._driven]] / kp
+        q = gravity_held_targets(mjm, data, self._driven, arms.actuator_ids)
         action = torch.tensor((q - arms.offset.numpy()) / arms.params.scale, dtype=torch.float32)[None]
         for _ in range(steps):
             self.env.step(action)

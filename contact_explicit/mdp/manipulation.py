@@ -174,7 +174,7 @@ class ResetHandsOnObject(ManagerTerm):
         """The grasp, by IK from env 0's state just after its first reset (the scene's default state)."""
         import mujoco
 
-        from contact_explicit.sim.kinematics import chain_joints, site_ik
+        from contact_explicit.sim.kinematics import chain_joints, gravity_held_targets, site_ik
 
         env, p = self.env, self.params
         if p.action_name not in env.action_manager.terms:
@@ -186,7 +186,7 @@ class ResetHandsOnObject(ManagerTerm):
         data = mujoco.MjData(mjm)
         data.qpos[:] = env.sim.qpos[0].cpu().numpy()
         driven = [int(mjm.joint(robot.joint_names[j]).id) for j in self.joint_ids.tolist()]
-        qadr, dadr = mjm.jnt_qposadr[driven], mjm.jnt_dofadr[driven]
+        qadr = mjm.jnt_qposadr[driven]
         normals = torch.tensor([r.direction for r in cmd.params.repose_contacts], dtype=torch.float32)
         normals = normals / normals.norm(dim=-1, keepdim=True)                 # (num_ee, 3), outward
         just_touching = cmd.local_contacts[0].cpu() - cmd.params.contact_offset * normals   # repose, object frame
@@ -203,17 +203,15 @@ class ResetHandsOnObject(ManagerTerm):
             return data.qpos[qadr].copy()
 
         self.grasp_pos = torch.tensor(arm_pose(0.0), dtype=torch.float32, device=self.device)
-        squeezed = arm_pose(p.squeeze)
-        data.qvel[:] = 0.0
-        mujoco.mj_forward(mjm, data)
-        kp = mjm.actuator_gainprm[env.action_manager.terms[p.action_name].actuator_ids, 0]
-        self.grasp_target = torch.tensor(squeezed + data.qfrc_bias[dadr] / kp, dtype=torch.float32, device=self.device)
+        arm_pose(p.squeeze)
+        held = gravity_held_targets(mjm, data, driven, env.action_manager.terms[p.action_name].actuator_ids)
+        self.grasp_target = torch.tensor(held, dtype=torch.float32, device=self.device)
 
     def __call__(self, env: "ManagerBasedRlEnv", env_mask: torch.Tensor) -> None:
         if self.grasp_pos is None:
             self._solve()   # once: a host copy at the first reset, none after
         drawn = env_mask & (torch.rand(env.num_envs, device=self.device) < self.params.fraction)
-        pos = env.robot.joint_pos.clone()
+        pos = env.robot.joint_pos.clone()    # joint_pos may be a view of the sim's qpos
         pos[:, self.joint_ids] = self.grasp_pos
-        env.robot.write_joint_state(drawn, pos, env.robot.joint_vel.clone())
+        env.robot.write_joint_state(drawn, pos, env.robot.joint_vel)
         env.action_manager.terms[self.params.action_name].start_at(drawn, self.grasp_target)

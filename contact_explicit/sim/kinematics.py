@@ -56,3 +56,13 @@ def chain_joints(mjm: mujoco.MjModel, site: int, among: list[int] | None = None)
         body = int(mjm.body_parentid[body])
     keep = set(joints) if among is None else set(among)
     return [j for j in joints if j in keep]
+
+
+def gravity_held_targets(mjm: mujoco.MjModel, data: mujoco.MjData, joints: list[int], actuators: list[int]) -> np.ndarray:
+    """Targets for the position ``actuators`` of ``joints`` (MuJoCo ids, same order) that hold the
+    joints at rest where ``data.qpos`` has them: q + tau_bias / kp, since a soft PD sags by
+    tau_gravity / kp. Zeroes ``data.qvel`` and runs ``mj_forward``."""
+    data.qvel[:] = 0.0
+    mujoco.mj_forward(mjm, data)
+    kp = mjm.actuator_gainprm[actuators, 0]
+    return data.qpos[mjm.jnt_qposadr[joints]] + data.qfrc_bias[mjm.jnt_dofadr[joints]] / kp
