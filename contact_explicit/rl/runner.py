@@ -152,31 +152,33 @@ class Runner(OnPolicyRunner):
         os.replace(tmp, path)  # a crash mid-write never leaves a truncated checkpoint behind
 
     def load(self, path: str, load_cfg: dict | None = None, strict: bool = True, map_location: str | None = None) -> dict:
-        infos = check_checkpoint(path, self.task_name, self.env, map_location=map_location or self.device)
+        data = read_checkpoint(path, self.task_name, self.env, map_location=map_location or self.device)
+        infos = data.get("infos") or {}
         if load_cfg is None and infos.get("slim"):
             # A slim checkpoint has the networks but no optimizer state: Adam starts afresh.
             load_cfg = {"actor": True, "critic": True, "optimizer": False, "iteration": True}
             print(f"note: '{path}' is a slim checkpoint (no optimizer state): training resumed from it starts "
                   "the optimizer afresh")
-        loaded = super().load(path, load_cfg, strict, map_location=map_location or self.device)
+        # rsl-rl's OnPolicyRunner.load, on the dict already read (it would read the file again).
+        if self.alg.load(data, load_cfg, strict):
+            self.current_learning_iteration = data["iter"]
         self.loaded_infos = infos
         # Curricula continue where they were (play and evaluation have none: nothing to restore).
         if "curriculum" in infos and self.env.curriculum_manager.terms:
             skipped = self.env.curriculum_manager.load_state_dict(infos["curriculum"])
             if skipped:
                 print(f"note: '{path}' has curriculum state for {', '.join(skipped)}, which this task lacks")
-        return loaded
+        return infos
 
     def init_from(self, path: str, map_location: str | None = None) -> dict:
         """Start a fresh run from the networks of checkpoint ``path``, trained for this or another
         task with the same observation and action sizes (e.g. the joint bimanual task from a
         reorient-only policy): actor and critic (with their normalisers) are loaded; the
         optimizer, iteration count, entropy schedule and curricula start afresh."""
-        infos = check_checkpoint(path, None, self.env, map_location=map_location or self.device)
-        load_cfg = {"actor": True, "critic": True, "optimizer": False, "iteration": False}
-        super().load(path, load_cfg, strict=True, map_location=map_location or self.device)
-        self.loaded_infos = infos
-        return infos
+        data = read_checkpoint(path, None, self.env, map_location=map_location or self.device)
+        self.alg.load(data, {"actor": True, "critic": True, "optimizer": False, "iteration": False}, True)
+        self.loaded_infos = data.get("infos") or {}
+        return self.loaded_infos
 
 
 def save_slim_checkpoint(src: str | os.PathLike, dst: str | os.PathLike) -> Path:
@@ -194,8 +196,14 @@ def save_slim_checkpoint(src: str | os.PathLike, dst: str | os.PathLike) -> Path
 
 
 def check_checkpoint(path: str | os.PathLike, task_name: str | None, env, map_location: str = "cpu") -> dict:
-    """Fail with a clear message when ``path`` is missing or was trained for another task
-    (``task_name`` None: any task) or other observation and action sizes."""
+    """The ``infos`` of checkpoint ``path``, after :func:`read_checkpoint`'s checks."""
+    return read_checkpoint(path, task_name, env, map_location).get("infos") or {}
+
+
+def read_checkpoint(path: str | os.PathLike, task_name: str | None, env, map_location: str = "cpu") -> dict:
+    """The whole checkpoint dict at ``path`` (as rsl-rl saves it), read once; fails with a clear
+    message when ``path`` is missing or was trained for another task (``task_name`` None: any
+    task) or other observation and action sizes."""
     path = Path(path)
     if not path.is_file():
         raise ConfigError(f"checkpoint '{path}' does not exist")
@@ -213,7 +221,7 @@ def check_checkpoint(path: str | os.PathLike, task_name: str | None, env, map_lo
         if key in infos and infos[key] != want[key]:
             task = f"task '{task_name}'" if task_name else "this task"
             raise ConfigError(f"checkpoint '{path}' has {key}={infos[key]} but {task} has {want[key]}")
-    return infos
+    return data
 
 
 def load_policy(env, task, checkpoint: str | os.PathLike | None, trained_for: str | None = None):
