@@ -593,7 +593,7 @@ def test_reset_with_the_hands_on_the_object_holds_them_there():
     cmd, obj = env.command_manager.terms["object_pose"], env.objects["object"]
     arms, event = env.action_manager.terms["arms"], env.event_manager.terms["hands_on_object"]
     touching = obj.default_pos + quat_apply(obj.default_quat.expand(2, 4), cmd.local_contacts[0]) \
-        - torch.tensor([[0.0, 0.005, 0.0], [0.0, -0.005, 0.0]])        # less contact_offset, along the normals
+        - cmd.params.contact_offset * torch.tensor([[0.0, 1.0, 0.0], [0.0, -1.0, 0.0]])   # along the faces' normals
     at_grasp = (env.robot.ee_pos_w - touching).norm(dim=-1).amax(dim=1) < 0.01     # (num_envs,)
     at_default = (env.robot.joint_pos[:, arms.joint_ids] - arms.offset).abs().amax(dim=1) < 1e-6
     assert at_grasp.any() and at_default.any() and bool((at_grasp ^ at_default).all()), (at_grasp, at_default)
