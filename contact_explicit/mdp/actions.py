@@ -63,7 +63,7 @@ class JointPositionAction(ActionTerm):
         self.env.sim.ctrl_target[:, self._ctrl_idx] = self.target
 
     def reset(self, env_mask: torch.Tensor) -> None:
-        self.target.copy_(torch.where(env_mask[:, None], self.offset, self.target))
+        self.start_at(env_mask, self.offset)
 
     def start_at(self, env_mask: torch.Tensor, target: torch.Tensor) -> None:
         """Start the (filtered) target at ``target`` (action_dim,) or (num_envs, action_dim) where
