@@ -12,7 +12,10 @@
 # left one there, else from $INIT/NAME.pt or $INIT/TASK.pt when INIT names a folder that has one
 # (e.g. INIT=checkpoints for the committed checkpoints), else starts fresh; it leaves its newest
 # checkpoint in $STATE/NAME.pt for the next call. STATE defaults to /tmp/ce_state (/tmp survives
-# between calls while warm).
+# between calls while warm). A full checkpoint (13.5 MB, Adam state included) is too large to
+# carry beside either staging half, so it travels split in two, one half per call
+# (docs/experiments.md): $STATE/NAME.pt.part0 and $STATE/NAME.pt.part1, when both are there, are
+# joined into $STATE/NAME.pt first.
 set -uo pipefail
 # Precompiled warp kernels, when carried (benchmarks/warp_aot.py).
 source "$(dirname "$0")/gpu_kernels.sh"
@@ -24,6 +27,10 @@ PIDS=(); NAMES=()
 for JOB in "$@"; do
   read -r -a ARGS <<< "$JOB"
   NAME=${ARGS[0]}; TASK=${NAME%%.*}; NAMES+=("$NAME")
+  if [ -f "$STATE/$NAME.pt.part0" ] && [ -f "$STATE/$NAME.pt.part1" ]; then
+    cat "$STATE/$NAME.pt.part0" "$STATE/$NAME.pt.part1" > "$STATE/$NAME.pt.tmp" \
+      && mv "$STATE/$NAME.pt.tmp" "$STATE/$NAME.pt" && rm -f "$STATE/$NAME.pt.part"[01]
+  fi
   RESUME=""
   if [ -f "$STATE/$NAME.pt" ]; then RESUME="$STATE/$NAME.pt"
   elif [ -n "$INIT" ] && [ -f "$INIT/$NAME.pt" ]; then RESUME="$INIT/$NAME.pt"
