@@ -132,6 +132,8 @@ def main(argv=None) -> int:
         elapsed = time.perf_counter() - t0
         train_sps_of[vname] = n * agent.num_steps_per_env * args.train_iterations / elapsed
         update_share_of[vname] = sum(update_s) / elapsed
+        # Each variant as soon as it is measured: a later one (a compile, say) may not finish.
+        print(f"  measured training, {vname}: {train_sps_of[vname] / 1e6:.3f} M steps/s", flush=True)
         del runner
     train_sps = train_sps_of["default"]
 
