@@ -252,15 +252,50 @@ def test_vectorised_trajectory_split_equals_rsl_rls(steps, num_envs, p_done):
     assert torch.equal(split_and_pad_trajectories(plain, dones)[0], rsl_rl_split(plain, dones)[0])
 
 
+@pytest.mark.parametrize("steps,num_envs,mini_batches,p_done", [(24, 64, 4, 0.05), (5, 7, 2, 0.5), (6, 4, 4, 0.0),
+                                                               (4, 6, 3, 1.0)])
+def test_mini_batch_generator_yields_rsl_rls_batches(steps, num_envs, mini_batches, p_done):
+    from rsl_rl.storage import rollout_storage
+    from tensordict import TensorDict
+
+    from contact_explicit.rl import storage
+
+    torch.manual_seed(steps * num_envs)
+    obs = TensorDict({"policy": torch.randn(num_envs, 5), "critic": torch.randn(num_envs, 3)}, batch_size=[num_envs])
+    rollout = rollout_storage.RolloutStorage("rl", num_envs, steps, obs, (2,))
+    rollout.observations.update({k: torch.randn(steps, num_envs, *v.shape[1:]) for k, v in obs.items()})
+    rollout.dones[:] = (torch.rand(steps, num_envs, 1) < p_done).byte()
+    for name in ("actions", "values", "advantages", "returns", "actions_log_prob"):
+        getattr(rollout, name).normal_()
+    rollout.distribution_params = (torch.randn(steps, num_envs, 2), torch.rand(steps, num_envs, 2))
+    rollout.saved_hidden_state_a = [torch.randn(steps, 1, num_envs, 8)]                      # a GRU's state
+    rollout.saved_hidden_state_c = [torch.randn(steps, 2, num_envs, 8), torch.randn(steps, 2, num_envs, 8)]  # an LSTM's
+
+    want = list(storage._RSL_RL_GENERATOR(rollout, mini_batches, 2))
+    got = list(storage.recurrent_mini_batch_generator(rollout, mini_batches, 2))
+    assert len(got) == len(want) == 2 * mini_batches
+    for g, w in zip(got, want):
+        assert g.observations.batch_size == w.observations.batch_size
+        assert all(torch.equal(g.observations[k], w.observations[k]) for k in ("policy", "critic"))
+        for name in ("actions", "values", "advantages", "returns", "old_actions_log_prob", "masks"):
+            assert torch.equal(getattr(g, name), getattr(w, name)), name
+        assert all(torch.equal(a, b) for a, b in zip(g.old_distribution_params, w.old_distribution_params))
+        assert torch.equal(g.hidden_states[0], w.hidden_states[0])
+        assert all(torch.equal(a, b) for a, b in zip(g.hidden_states[1], w.hidden_states[1]))
+
+
 def test_runner_selects_the_trajectory_split():
     from rsl_rl.storage import rollout_storage
 
     from contact_explicit.rl import storage
 
-    for vectorised, want in ((False, storage._RSL_RL_SPLIT), (True, storage.split_and_pad_trajectories)):
+    for vectorised, split, generator in ((False, storage._RSL_RL_SPLIT, storage._RSL_RL_GENERATOR),
+                                         (True, storage.split_and_pad_trajectories,
+                                          storage.recurrent_mini_batch_generator)):
         task = small_task(overrides=(f"agent.vectorised_trajectory_split={str(vectorised).lower()}",))
         Runner(make_env(task, device="cpu", verbose=False), task.agent, task.name, None, "cpu")
-        assert rollout_storage.split_and_pad_trajectories is want
+        assert rollout_storage.split_and_pad_trajectories is split
+        assert rollout_storage.RolloutStorage.recurrent_mini_batch_generator is generator
 
 
 def test_split_benchmark_reports_identical_outputs(capsys):

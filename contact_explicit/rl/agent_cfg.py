@@ -35,7 +35,8 @@ class AgentCfg:
     matrix products use TF32 tensor cores on GPUs that have them (a process-wide setting)."""
     vectorised_trajectory_split: bool = True
     """Cut recurrent mini-batches into trajectories with contact_explicit.rl.storage's vectorised
-    split (identical outputs) instead of rsl-rl's per-trajectory loop (a process-wide setting)."""
+    split and sync-free mini-batch generator (identical batches) instead of rsl-rl's
+    per-trajectory loop and per-mini-batch host reads (a process-wide setting)."""
     torch_compile_mode: Literal["default", "max-autotune-no-cudagraphs"] | None = None
     """``torch.compile`` mode of actor and critic (rsl-rl's option; its CUDA-graph modes do not work
     with PPO's several forward passes); None is off."""

@@ -7,6 +7,11 @@ into one tensor per trajectory and ``pad_sequence``: a Python loop over ~10 k tr
 gradient steps (inferred from timings, docs/benchmarks.md; not profiled). This one computes
 each step's trajectory and time index with a cumulative sum and scatters all steps at once; the
 outputs are identical (tests/test_train.py compares them).
+
+The generator itself then cuts each mini-batch's trajectories out with bounds that are device
+tensors (``first_traj:last_traj``) and boolean masks, about six host syncs per mini-batch: each
+stalls the queue of launches that keeps the GPU busy. :func:`recurrent_mini_batch_generator`
+reads all bounds once per update and yields the same batches.
 """
 
 from __future__ import annotations
@@ -16,6 +21,7 @@ from rsl_rl.storage import rollout_storage
 from tensordict import TensorDict
 
 _RSL_RL_SPLIT = rollout_storage.split_and_pad_trajectories
+_RSL_RL_GENERATOR = rollout_storage.RolloutStorage.recurrent_mini_batch_generator
 
 
 def _trajectory_index(dones: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor, int]:
@@ -58,8 +64,64 @@ def split_and_pad_trajectories(tensor: torch.Tensor | TensorDict, dones: torch.T
     return padded, masks
 
 
+def recurrent_mini_batch_generator(self: rollout_storage.RolloutStorage, num_mini_batches: int,
+                                   num_epochs: int = 8):
+    """rsl-rl's ``RolloutStorage.recurrent_mini_batch_generator`` (5.5.1) with its per-mini-batch
+    host syncs gone: the same batches, in the same order (tests/test_train.py compares them).
+
+    Mini-batch ``i`` holds envs ``[i * b, (i + 1) * b)`` (``b = num_envs // num_mini_batches``) and
+    the trajectories that start in them; trajectories are numbered env-major, so its trajectories
+    are a contiguous range whose bounds are cumulative counts of starts. Those bounds and the
+    starts' positions are read once per update (two host reads); the rollout's saved hidden states
+    at the starts are gathered once and sliced with plain integers after that.
+    """
+    if self.training_type != "rl":
+        raise ValueError("This function is only available for reinforcement learning training.")
+    padded_obs, trajectory_masks = rollout_storage.split_and_pad_trajectories(self.observations, self.dones)
+    size = self.num_envs // num_mini_batches
+    dones = self.dones.squeeze(-1)                                        # (time, num_envs)
+    starts = torch.zeros_like(dones, dtype=torch.bool)                    # a trajectory starts here
+    starts[1:] = dones[:-1].bool()
+    starts[0] = True
+    per_batch = starts[:, :size * num_mini_batches].sum(0).view(num_mini_batches, size).sum(1)
+    bounds = [0, *torch.cumsum(per_batch, 0).tolist()]                    # host read 1
+    start_index = starts.transpose(0, 1).reshape(-1).nonzero().squeeze(1)  # host read 2; env-major
+
+    def at_starts(saved: list[torch.Tensor] | None):
+        """Saved (time, layers, num_envs, hidden) states at the trajectory starts, (trajectories, layers, hidden)."""
+        if saved is None:
+            return None
+        return [h.permute(2, 0, 1, 3).flatten(0, 1).index_select(0, start_index) for h in saved]
+
+    def batch_of(states: list[torch.Tensor] | None, first: int, last: int):
+        """The mini-batch's initial states, (layers, trajectories, hidden); a GRU's one tensor unwrapped."""
+        if states is None:
+            return None
+        cut = [h[first:last].transpose(1, 0).contiguous() for h in states]
+        return cut[0] if len(cut) == 1 else tuple(cut)
+
+    states_a, states_c = at_starts(self.saved_hidden_state_a), at_starts(self.saved_hidden_state_c)
+    for _ in range(num_epochs):
+        for i in range(num_mini_batches):
+            start, stop, first, last = i * size, (i + 1) * size, bounds[i], bounds[i + 1]
+            yield rollout_storage.RolloutStorage.Batch(
+                observations=padded_obs[:, first:last],
+                actions=self.actions[:, start:stop],
+                values=self.values[:, start:stop],
+                advantages=self.advantages[:, start:stop],
+                returns=self.returns[:, start:stop],
+                old_actions_log_prob=self.actions_log_prob[:, start:stop],
+                old_distribution_params=tuple(p[:, start:stop] for p in self.distribution_params),
+                hidden_states=(batch_of(states_a, first, last), batch_of(states_c, first, last)),
+                masks=trajectory_masks[:, first:last],
+            )
+
+
 def use_trajectory_split(vectorised: bool = True) -> None:
     """Make rsl-rl's rollout storage cut recurrent mini-batches with :func:`split_and_pad_trajectories`
-    (``vectorised``) or with rsl-rl's own function. Its generator looks the function up in its
-    module when an update starts, so the choice holds for every runner of the process from then on."""
+    and :func:`recurrent_mini_batch_generator` (``vectorised``) or with rsl-rl's own functions. Both
+    are looked up on rsl-rl's module and class when an update starts, so the choice holds for every
+    runner of the process from then on."""
     rollout_storage.split_and_pad_trajectories = split_and_pad_trajectories if vectorised else _RSL_RL_SPLIT
+    rollout_storage.RolloutStorage.recurrent_mini_batch_generator = (
+        recurrent_mini_batch_generator if vectorised else _RSL_RL_GENERATOR)
