@@ -50,10 +50,9 @@ def _pad(values: torch.Tensor, trajectory: torch.Tensor, time: torch.Tensor, num
     return out.view(steps, num_trajectories, *values.shape[2:])
 
 
-def split_and_pad_trajectories(tensor: torch.Tensor | TensorDict, dones: torch.Tensor):
-    """Same contract as ``rsl_rl.utils.split_and_pad_trajectories``: the rollout (time, num_envs,
-    ...) cut into trajectories at the dones, each zero-padded to the rollout length, as
-    (time, num_trajectories, ...), with (time, num_trajectories) masks of the valid steps."""
+def _split_and_pad(tensor: torch.Tensor | TensorDict, dones: torch.Tensor):
+    """:func:`split_and_pad_trajectories`'s outputs, plus the per-step trajectory and time
+    indices and the number of trajectories it cut them with (see :func:`_trajectory_index`)."""
     trajectory, time, lengths, n = _trajectory_index(dones)
     if isinstance(tensor, TensorDict):
         padded = TensorDict({k: _pad(v, trajectory, time, n) for k, v in tensor.items()},
@@ -61,6 +60,14 @@ def split_and_pad_trajectories(tensor: torch.Tensor | TensorDict, dones: torch.T
     else:
         padded = _pad(tensor, trajectory, time, n)
     masks = lengths > torch.arange(tensor.shape[0], device=dones.device).unsqueeze(1)
+    return padded, masks, trajectory, time, n
+
+
+def split_and_pad_trajectories(tensor: torch.Tensor | TensorDict, dones: torch.Tensor):
+    """Same contract as ``rsl_rl.utils.split_and_pad_trajectories``: the rollout (time, num_envs,
+    ...) cut into trajectories at the dones, each zero-padded to the rollout length, as
+    (time, num_trajectories, ...), with (time, num_trajectories) masks of the valid steps."""
+    padded, masks, *_ = _split_and_pad(tensor, dones)
     return padded, masks
 
 
@@ -71,21 +78,19 @@ def recurrent_mini_batch_generator(self: rollout_storage.RolloutStorage, num_min
 
     Mini-batch ``i`` holds envs ``[i * b, (i + 1) * b)`` (``b = num_envs // num_mini_batches``) and
     the trajectories that start in them; trajectories are numbered env-major, so its trajectories
-    are a contiguous range whose bounds are cumulative counts of starts. Those bounds and the
-    starts' positions are read once per update (two host reads); the rollout's saved hidden states
-    at the starts are gathered once and sliced with plain integers after that.
+    run from the first one of env ``i * b`` to the first one of env ``(i + 1) * b``. Those bounds
+    and the starts' positions come from the split's own trajectory index and are read once per
+    update (with the split's count, three host reads); the rollout's saved hidden states at the
+    starts are gathered once and sliced with plain integers after that.
     """
     if self.training_type != "rl":
         raise ValueError("This function is only available for reinforcement learning training.")
-    padded_obs, trajectory_masks = rollout_storage.split_and_pad_trajectories(self.observations, self.dones)
+    padded_obs, trajectory_masks, trajectory, time, n = _split_and_pad(self.observations, self.dones)
     size = self.num_envs // num_mini_batches
-    dones = self.dones.squeeze(-1)                                        # (time, num_envs)
-    starts = torch.zeros_like(dones, dtype=torch.bool)                    # a trajectory starts here
-    starts[1:] = dones[:-1].bool()
-    starts[0] = True
-    per_batch = starts[:, :size * num_mini_batches].sum(0).view(num_mini_batches, size).sum(1)
-    bounds = [0, *torch.cumsum(per_batch, 0).tolist()]                    # host read 1
-    start_index = starts.transpose(0, 1).reshape(-1).nonzero().squeeze(1)  # host read 2; env-major
+    steps = self.dones.shape[0]
+    first_of_env = torch.cat([trajectory.view(self.num_envs, steps)[:, 0], trajectory.new_tensor([n])])
+    bounds = first_of_env[:size * num_mini_batches + 1:size].tolist()      # (num_mini_batches + 1,)
+    start_index = (time == 0).nonzero().squeeze(1)                         # env-major step of each start
 
     def at_starts(saved: list[torch.Tensor] | None):
         """Saved (time, layers, num_envs, hidden) states at the trajectory starts, (trajectories, layers, hidden)."""
