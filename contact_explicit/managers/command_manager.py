@@ -8,6 +8,7 @@ import torch
 
 from contact_explicit.managers.manager_base import ManagerBase, ManagerTerm
 from contact_explicit.managers.term_cfg import CommandTermCfg
+from contact_explicit.utils.batched import masked_assign_, sample_uniform
 
 if TYPE_CHECKING:
     from contact_explicit.envs.manager_based_rl_env import ManagerBasedRlEnv
@@ -53,8 +54,7 @@ class CommandTerm(ManagerTerm):
 
     def _draw_time(self, env_mask: torch.Tensor) -> None:
         lo, hi = self.cfg.resampling_time_range
-        new = torch.rand(self.num_envs, device=self.device) * (hi - lo) + lo
-        self.time_left.copy_(torch.where(env_mask, new, self.time_left))
+        masked_assign_(self.time_left, env_mask, sample_uniform(lo, hi, self.num_envs, self.device))
 
     def compute(self, dt: float) -> None:
         self._update_metrics()

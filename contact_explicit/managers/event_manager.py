@@ -8,6 +8,7 @@ import torch
 
 from contact_explicit.managers.manager_base import ManagerBase
 from contact_explicit.managers.term_cfg import EventTermCfg
+from contact_explicit.utils.batched import sample_uniform
 from contact_explicit.utils.config import ConfigError
 
 if TYPE_CHECKING:
@@ -32,7 +33,7 @@ class EventManager(ManagerBase):
 
     def _draw(self, cfg: EventTermCfg, mask: torch.Tensor, current: torch.Tensor) -> torch.Tensor:
         lo, hi = cfg.interval_range_s
-        return torch.where(mask, torch.rand_like(current) * (hi - lo) + lo, current)
+        return torch.where(mask, sample_uniform(lo, hi, current.shape, current.device), current)
 
     def apply(self, mode: str, env_mask: torch.Tensor, dt: float = 0.0) -> None:
         """Fire the events of ``mode`` for the environments in ``env_mask`` (interval: due ones)."""

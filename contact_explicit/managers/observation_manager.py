@@ -8,6 +8,7 @@ import torch
 
 from contact_explicit.managers.manager_base import ManagerBase
 from contact_explicit.managers.term_cfg import NoiseCfg, ObservationGroupCfg, ObservationTermCfg
+from contact_explicit.utils.batched import sample_uniform
 
 if TYPE_CHECKING:
     from contact_explicit.envs.manager_based_rl_env import ManagerBasedRlEnv
@@ -16,7 +17,7 @@ if TYPE_CHECKING:
 def apply_noise(x: torch.Tensor, noise: NoiseCfg) -> torch.Tensor:
     """``x`` plus noise of the configured distribution (same shape)."""
     if noise.type == "uniform":
-        return x + torch.rand_like(x) * (noise.high - noise.low) + noise.low
+        return x + sample_uniform(noise.low, noise.high, x.shape, x.device)
     return x + torch.randn_like(x) * noise.std
 
 

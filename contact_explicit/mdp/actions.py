@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import torch
 
 from contact_explicit.managers.action_manager import ActionTerm
+from contact_explicit.utils.batched import masked_assign_
 from contact_explicit.utils.config import ConfigError
 
 
@@ -69,4 +70,4 @@ class JointPositionAction(ActionTerm):
         """Start the (filtered) target at ``target`` (action_dim,) or (num_envs, action_dim) where
         ``env_mask`` is set: for reset events that set a pose to be held, not sprung out of (the
         action manager resets before the reset events run)."""
-        self.target.copy_(torch.where(env_mask[:, None], target, self.target))
+        masked_assign_(self.target, env_mask[:, None], target)

@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING
 
 import torch
 
+from contact_explicit.utils.batched import masked_assign_, sample_uniform
 from contact_explicit.utils.config import ConfigError
 from contact_explicit.utils.math import quat_from_euler_xyz, quat_mul
 
@@ -42,7 +43,7 @@ def _bounds(items: tuple, keys: tuple[str, ...], device: str) -> tuple[torch.Ten
 def _uniform(env, ranges: dict[str, tuple[float, float]], keys=_POSE_KEYS) -> torch.Tensor:
     """(num_envs, len(keys)) samples; a key missing from ``ranges`` samples 0."""
     lo, hi = range_bounds(ranges, keys, env.device)
-    return torch.rand(env.num_envs, len(keys), device=env.device) * (hi - lo) + lo
+    return sample_uniform(lo, hi, (env.num_envs, len(keys)), env.device)
 
 
 def reset_root_state_uniform(env: "ManagerBasedRlEnv", env_mask: torch.Tensor,
@@ -63,9 +64,9 @@ def reset_joints_by_scale(env: "ManagerBasedRlEnv", env_mask: torch.Tensor,
     """Joint positions = default * U(position_range), clamped to limits; velocities U(velocity_range)."""
     robot = env.robot
     shape = (env.num_envs, robot.num_joints)
-    scale = torch.rand(shape, device=env.device) * (position_range[1] - position_range[0]) + position_range[0]
+    scale = sample_uniform(*position_range, shape, env.device)
     pos = (robot.default_joint_pos * scale).clamp(robot.joint_limits[:, 0], robot.joint_limits[:, 1])
-    vel = torch.rand(shape, device=env.device) * (velocity_range[1] - velocity_range[0]) + velocity_range[0]
+    vel = sample_uniform(*velocity_range, shape, env.device)
     robot.write_joint_state(env_mask, pos, vel)
 
 
@@ -101,7 +102,7 @@ def randomize_friction(env: "ManagerBasedRlEnv", env_mask: torch.Tensor, frictio
     """Sliding friction of the matching geoms ~ U(friction_range), one draw per env and geom."""
     field, _ = _field(env, "geom_friction")
     ids = _matching_ids(env, "geom", geoms)
-    new = torch.rand(env.num_envs, len(ids), device=env.device) * (friction_range[1] - friction_range[0]) + friction_range[0]
+    new = sample_uniform(*friction_range, (env.num_envs, len(ids)), env.device)
     field[:, ids, 0] = torch.where(env_mask[:, None], new, field[:, ids, 0])
 
 
@@ -117,13 +118,13 @@ def randomize_body_mass(env: "ManagerBasedRlEnv", env_mask: torch.Tensor, bodies
     ipos, ipos0 = _field(env, "body_ipos")
     inertia, inertia0 = _field(env, "body_inertia")
     m = env_mask[:, None]
-    dm = torch.rand(env.num_envs, len(ids), device=env.device) * (mass_add_range[1] - mass_add_range[0]) + mass_add_range[0]
+    dm = sample_uniform(*mass_add_range, (env.num_envs, len(ids)), env.device)
     new_mass = mass0[:, ids] + dm
     mass[:, ids] = torch.where(m, new_mass, mass[:, ids])
     # Inertia scales with mass at fixed shape.
     inertia[:, ids] = torch.where(m[..., None], inertia0[:, ids] * (new_mass / mass0[:, ids].clamp(min=1e-9))[..., None],
                                   inertia[:, ids])
-    dc = torch.rand(env.num_envs, len(ids), 3, device=env.device) * (com_range[1] - com_range[0]) + com_range[0]
+    dc = sample_uniform(*com_range, (env.num_envs, len(ids), 3), env.device)
     ipos[:, ids] = torch.where(m[..., None], ipos0[:, ids] + dc, ipos[:, ids])
     env.sim.recompute_constants()
 
@@ -135,17 +136,17 @@ def randomize_actuator_gains(env: "ManagerBasedRlEnv", env_mask: torch.Tensor,
     gain, gain0 = _field(env, "actuator_gainprm")
     bias, bias0 = _field(env, "actuator_biasprm")
     nu = gain.shape[1]
-    kp = torch.rand(env.num_envs, nu, device=env.device) * (kp_scale_range[1] - kp_scale_range[0]) + kp_scale_range[0]
-    kd = torch.rand(env.num_envs, nu, device=env.device) * (kd_scale_range[1] - kd_scale_range[0]) + kd_scale_range[0]
+    kp = sample_uniform(*kp_scale_range, (env.num_envs, nu), env.device)
+    kd = sample_uniform(*kd_scale_range, (env.num_envs, nu), env.device)
     m = env_mask[:, None]
-    gain[:, :, 0] = torch.where(m, gain0[:, :, 0] * kp, gain[:, :, 0])
-    bias[:, :, 1] = torch.where(m, bias0[:, :, 1] * kp, bias[:, :, 1])
-    bias[:, :, 2] = torch.where(m, bias0[:, :, 2] * kd, bias[:, :, 2])
+    masked_assign_(gain[:, :, 0], m, gain0[:, :, 0] * kp)
+    masked_assign_(bias[:, :, 1], m, bias0[:, :, 1] * kp)
+    masked_assign_(bias[:, :, 2], m, bias0[:, :, 2] * kd)
 
 
 def randomize_joint_damping(env: "ManagerBasedRlEnv", env_mask: torch.Tensor,
                             scale_range: tuple[float, float] = (1.0, 1.0)) -> None:
     """Scale every dof's damping from its default by U(scale_range)."""
     damping, damping0 = _field(env, "dof_damping")
-    s = torch.rand_like(damping) * (scale_range[1] - scale_range[0]) + scale_range[0]
-    damping.copy_(torch.where(env_mask[:, None], damping0 * s, damping))
+    s = sample_uniform(*scale_range, damping.shape, env.device)
+    masked_assign_(damping, env_mask[:, None], damping0 * s)

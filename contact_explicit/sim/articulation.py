@@ -10,6 +10,7 @@ import torch
 from contact_explicit.robots.robot_cfg import RobotCfg
 from contact_explicit.sim.scene import EE_SENSOR, Scene
 from contact_explicit.sim.simulation import Simulation
+from contact_explicit.utils.batched import masked_assign_, masked_write_
 from contact_explicit.utils.config import ConfigError
 from contact_explicit.utils.math import quat_apply_inverse
 
@@ -185,8 +186,8 @@ class Articulation:
     def write_joint_state(self, mask: torch.Tensor, pos: torch.Tensor, vel: torch.Tensor) -> None:
         """Set joint positions and velocities (num_envs, num_joints) where ``mask`` (num_envs,) is set."""
         m = mask[:, None]
-        self.sim.qpos[:, self._qpos_idx] = torch.where(m, pos, self.joint_pos)
-        self.sim.qvel[:, self._dof_idx] = torch.where(m, vel, self.joint_vel)
+        masked_write_(self.sim.qpos, self._qpos_idx, m, pos)
+        masked_write_(self.sim.qvel, self._dof_idx, m, vel)
 
     def write_root_state(self, mask: torch.Tensor, pos: torch.Tensor, quat: torch.Tensor,
                          lin_vel_w: torch.Tensor, ang_vel_b: torch.Tensor) -> None:
@@ -198,10 +199,10 @@ class Articulation:
             return
         m = mask[:, None]
         q, v = self.root_qpos_adr, self.root_dof_adr
-        self.sim.qpos[:, q:q + 3] = torch.where(m, pos, self.root_pos_w)
-        self.sim.qpos[:, q + 3:q + 7] = torch.where(m, quat, self.root_quat_w)
-        self.sim.qvel[:, v:v + 3] = torch.where(m, lin_vel_w, self.root_lin_vel_w)
-        self.sim.qvel[:, v + 3:v + 6] = torch.where(m, ang_vel_b, self.root_ang_vel_b)
+        masked_assign_(self.sim.qpos[:, q:q + 3], m, pos)
+        masked_assign_(self.sim.qpos[:, q + 3:q + 7], m, quat)
+        masked_assign_(self.sim.qvel[:, v:v + 3], m, lin_vel_w)
+        masked_assign_(self.sim.qvel[:, v + 3:v + 6], m, ang_vel_b)
 
     # End-effectors ------------------------------------------------------------------------
 

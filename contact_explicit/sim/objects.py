@@ -17,6 +17,7 @@ import numpy as np
 import torch
 import trimesh
 
+from contact_explicit.utils.batched import masked_assign_
 from contact_explicit.utils.config import ConfigError
 
 #: Number of size values each shape takes, and their meaning.
@@ -207,6 +208,6 @@ class RigidObject:
         """Place the object at rest at (pos, quat) where ``mask`` (num_envs,) is set."""
         m = mask[:, None]
         q, v = self._q, self._v
-        self.sim.qpos[:, q:q + 3] = torch.where(m, pos, self.pos_w)
-        self.sim.qpos[:, q + 3:q + 7] = torch.where(m, quat, self.quat_w)
-        self.sim.qvel[:, v:v + 6] = torch.where(m, torch.zeros_like(self.sim.qvel[:, v:v + 6]), self.sim.qvel[:, v:v + 6])
+        masked_assign_(self.sim.qpos[:, q:q + 3], m, pos)
+        masked_assign_(self.sim.qpos[:, q + 3:q + 7], m, quat)
+        masked_assign_(self.sim.qvel[:, v:v + 6], m, 0.0)

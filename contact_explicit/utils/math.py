@@ -2,7 +2,27 @@
 
 from __future__ import annotations
 
+import functools
+
 import torch
+
+# Hamilton product as a sum of signed pairwise products: out_i = sum_n S[i, n] * a_j b_k with
+# (j, k) = PAIRS[i, n] (flat index 4 j + k). Four kernels for any batch instead of ten.
+_QUAT_MUL_PAIRS = ((0, 5, 10, 15), (1, 4, 11, 14), (2, 7, 8, 13), (3, 6, 9, 12))
+_QUAT_MUL_SIGNS = ((1.0, -1.0, -1.0, -1.0), (1.0, 1.0, 1.0, -1.0), (1.0, -1.0, 1.0, 1.0), (1.0, 1.0, -1.0, 1.0))
+# Quaternion of extrinsic x-y-z Euler angles: every component is c c c + sign * s s s over
+# (roll, pitch, yaw) halves, each factor a cosine (index 0-2) or a sine (3-5) of one angle.
+_EULER_FACTORS = ((0, 1, 2), (3, 1, 2), (0, 4, 2), (0, 1, 5),     # first products of w, x, y, z
+                  (3, 4, 5), (0, 4, 5), (3, 1, 5), (3, 4, 2))     # second products
+_EULER_SIGNS = (1.0, -1.0, 1.0, -1.0)
+
+
+@functools.lru_cache(maxsize=16)
+def _constants(name: str, device: torch.device, dtype: torch.dtype) -> tuple[torch.Tensor, torch.Tensor]:
+    """Index and sign tensors of the product tables above, built once per device and dtype."""
+    if name == "quat_mul":
+        return (torch.tensor(_QUAT_MUL_PAIRS, device=device), torch.tensor(_QUAT_MUL_SIGNS, device=device, dtype=dtype))
+    return torch.tensor(_EULER_FACTORS, device=device), torch.tensor(_EULER_SIGNS, device=device, dtype=dtype)
 
 
 def quat_conjugate(q: torch.Tensor) -> torch.Tensor:
@@ -12,12 +32,9 @@ def quat_conjugate(q: torch.Tensor) -> torch.Tensor:
 
 def quat_mul(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
     """Hamilton product a * b, (..., 4)."""
-    # Scalar-vector form: a handful of kernels instead of sixteen products and a stack.
-    aw, av = a[..., :1], a[..., 1:]
-    bw, bv = b[..., :1], b[..., 1:]
-    w = aw * bw - (av * bv).sum(dim=-1, keepdim=True)
-    v = aw * bv + bw * av + torch.cross(av, bv, dim=-1)
-    return torch.cat([w, v], dim=-1)
+    pairs, signs = _constants("quat_mul", a.device, a.dtype)
+    products = (a[..., :, None] * b[..., None, :]).flatten(-2)     # (..., 16): a_j b_k
+    return (products[..., pairs] * signs).sum(dim=-1)
 
 
 def quat_apply(q: torch.Tensor, v: torch.Tensor) -> torch.Tensor:
@@ -36,15 +53,11 @@ def quat_apply_inverse(q: torch.Tensor, v: torch.Tensor) -> torch.Tensor:
 
 def quat_from_euler_xyz(roll: torch.Tensor, pitch: torch.Tensor, yaw: torch.Tensor) -> torch.Tensor:
     """Quaternion of extrinsic x-y-z (roll, pitch, yaw) rotations, (..., 4)."""
-    cr, sr = torch.cos(roll * 0.5), torch.sin(roll * 0.5)
-    cp, sp = torch.cos(pitch * 0.5), torch.sin(pitch * 0.5)
-    cy, sy = torch.cos(yaw * 0.5), torch.sin(yaw * 0.5)
-    return torch.stack([
-        cy * cr * cp + sy * sr * sp,
-        cy * sr * cp - sy * cr * sp,
-        cy * cr * sp + sy * sr * cp,
-        sy * cr * cp - cy * sr * sp,
-    ], dim=-1)
+    factors, signs = _constants("euler", roll.device, roll.dtype)
+    half = torch.stack([roll, pitch, yaw], dim=-1) * 0.5
+    cos_sin = torch.cat([half.cos(), half.sin()], dim=-1)      # (..., 6): cr cp cy sr sp sy
+    products = cos_sin[..., factors].prod(dim=-1)              # (..., 8)
+    return torch.addcmul(products[..., :4], products[..., 4:], signs)
 
 
 def yaw_from_quat(q: torch.Tensor) -> torch.Tensor:
@@ -72,7 +85,3 @@ def quat_angle_error(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
     rel = quat_mul(quat_conjugate(a), b)
     return 2.0 * torch.atan2(rel[..., 1:].norm(dim=-1), rel[..., 0].abs())
 
-
-def sample_uniform(low: float | torch.Tensor, high: float | torch.Tensor, shape, device) -> torch.Tensor:
-    """Uniform samples in [low, high) of the given shape."""
-    return torch.rand(shape, device=device) * (high - low) + low

@@ -33,6 +33,7 @@ import torch
 from contact_explicit.mdp.commands.contact_goal import ContactGoalBase
 from contact_explicit.mdp.events import range_bounds
 from contact_explicit.sim.objects import contact_locations
+from contact_explicit.utils.batched import masked_assign_, sample_uniform
 from contact_explicit.utils.config import ConfigError
 from contact_explicit.utils.math import (quat_angle_error, quat_apply, quat_conjugate, quat_from_euler_xyz, quat_mul,
                                          rotate_z, yaw_from_quat)
@@ -213,7 +214,7 @@ class BimanualObjectCommand(ContactGoalBase):
         gather instead of sampling the ranges for every environment."""
         lo = torch.cat([self._pos_lo, self._rot_lo])
         hi = torch.cat([self._pos_hi, self._rot_hi])
-        self._bank_offsets = torch.rand(size, 6, device=self.device) * (hi - lo) + lo
+        self._bank_offsets = sample_uniform(lo, hi, (size, 6), self.device)
         """Position offsets and roll-pitch-yaw at range scale 1, (size, 6)."""
         # The point of each range nearest the rest pose: where a shrunk range ends up.
         self._range_origin = torch.clamp(torch.zeros(6, device=self.device), lo, hi)
@@ -274,10 +275,10 @@ class BimanualObjectCommand(ContactGoalBase):
 
     def _set_targets(self, mask: torch.Tensor, pos, quat, next_pos, next_quat) -> None:
         m = mask[:, None]
-        self.target_pos.copy_(torch.where(m, pos, self.target_pos))
-        self.target_quat.copy_(torch.where(m, quat, self.target_quat))
-        self.next_target_pos.copy_(torch.where(m, next_pos, self.next_target_pos))
-        self.next_target_quat.copy_(torch.where(m, next_quat, self.next_target_quat))
+        masked_assign_(self.target_pos, m, pos)
+        masked_assign_(self.target_quat, m, quat)
+        masked_assign_(self.next_target_pos, m, next_pos)
+        masked_assign_(self.next_target_quat, m, next_quat)
 
     def _advance_repose(self, mask: torch.Tensor) -> None:
         """Make the next repose target current and draw a new next one where ``mask`` is set."""
@@ -357,7 +358,7 @@ class BimanualObjectCommand(ContactGoalBase):
         # ... and regrasps when a hold ends: the detach command's reach targets the new points.
         ends_hold = advance & ~is_repose & holding
         heading = self.heading
-        self.grasp_yaw.copy_(torch.where(ends_hold, self._grasp_yaw_for(heading), self.grasp_yaw))
+        masked_assign_(self.grasp_yaw, ends_hold, self._grasp_yaw_for(heading))
         self._advance_repose(is_repose & reached)
         self._plan_turn(starts_hold, heading)
         self.row += advance.long()
@@ -367,13 +368,13 @@ class BimanualObjectCommand(ContactGoalBase):
     def reset(self, env_mask: torch.Tensor) -> None:
         self._reset_metrics(env_mask)
         new_task = torch.multinomial(self._task_probs, self.num_envs, replacement=True)
-        self.task.copy_(torch.where(env_mask, new_task, self.task))
+        masked_assign_(self.task, env_mask, new_task)
         self.row.masked_fill_(env_mask, 0)
         self.overdue.masked_fill_(env_mask, 0.0)
         self.turns.masked_fill_(env_mask, 0.0)
         # The object is reset to its rest pose (heading 0) with the robot.
         first_grasp = self._first_grasp * (self.task == 1)
-        self.grasp_yaw.copy_(torch.where(env_mask, first_grasp, self.grasp_yaw))
+        masked_assign_(self.grasp_yaw, env_mask, first_grasp)
         # Repose: two targets from the bank. Reorient: the rest pose until the first hold, then one
         # turn from rest (the object is reset to its rest pose with the robot).
         rest_pos, rest_quat = self._rest()

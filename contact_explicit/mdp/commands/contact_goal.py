@@ -28,8 +28,9 @@ import torch
 
 from contact_explicit.managers.command_manager import CommandTerm
 from contact_explicit.mdp.commands.gaits import GaitTable
+from contact_explicit.utils.batched import masked_assign_, sample_uniform
 from contact_explicit.utils.config import ConfigError
-from contact_explicit.utils.math import quat_apply_inverse, rotate_z, sample_uniform, yaw_from_quat
+from contact_explicit.utils.math import quat_apply_inverse, rotate_z, yaw_from_quat
 
 
 def foothold_positions(n_land: torch.Tensor, theta0: torch.Tensor, origin: torch.Tensor, heading: torch.Tensor,
@@ -116,14 +117,15 @@ class ContactGoalBase(CommandTerm):
         forced = due & ~ok & (self.overdue >= max_overdue_s)
         advance = ok | forced
         self.goal_missed.copy_((forced if has_goal is None else forced & has_goal).float())
-        self.overdue.copy_(torch.where(due & ~advance, self.overdue + dt, torch.zeros_like(self.overdue)))
+        # Overdue time grows while a due switch waits, and restarts at 0 otherwise.
+        self.overdue.add_(dt).mul_(due & ~advance)
         return advance
 
     def _draw_duration(self, mask: torch.Tensor, rng: tuple[float, float]) -> None:
         lo, hi = rng
-        new = torch.rand(self.num_envs, device=self.device) * (hi - lo) + lo
-        self.duration.copy_(torch.where(mask, new, self.duration))
-        self.time_left_contact.copy_(torch.where(mask, new, self.time_left_contact))
+        new = sample_uniform(lo, hi, self.num_envs, self.device)
+        masked_assign_(self.duration, mask, new)
+        masked_assign_(self.time_left_contact, mask, new)
 
     def eval_groups(self) -> tuple[torch.Tensor, list[str]] | None:
         """Per-environment group id (num_envs,) and the group names, so that evaluation can report
@@ -296,19 +298,19 @@ class ContactGoalCommand(ContactGoalBase):
 
     def _sample_gait(self, mask: torch.Tensor) -> None:
         new = torch.multinomial(self._gait_probs, self.num_envs, replacement=True)
-        self.gait.copy_(torch.where(mask, new, self.gait))
+        masked_assign_(self.gait, mask, new)
 
     def _sample_plan(self, mask: torch.Tensor) -> None:
         """Gait and plan geometry for the environments in ``mask``."""
         p = self.params
         self._sample_gait(mask)
         m1, m3 = mask[:, None], mask[:, None, None]
-        self.heading.copy_(torch.where(mask, self._uniform(p.heading), self.heading))
+        masked_assign_(self.heading, mask, self._uniform(p.heading))
         curved = torch.rand(self.num_envs, device=self.device) < p.curved_fraction
-        self.yaw_rate.copy_(torch.where(mask, self._uniform(p.yaw_rate) * curved, self.yaw_rate))
-        self.stride.copy_(torch.where(mask, self._uniform(p.stride_length), self.stride))
-        self.width.copy_(torch.where(m1, self._uniform(p.stance_width, self.width.shape[1]), self.width))
-        self.offsets.copy_(torch.where(m3, self._uniform(p.foot_offset, *self.offsets.shape[1:]), self.offsets))
+        masked_assign_(self.yaw_rate, mask, self._uniform(p.yaw_rate) * curved)
+        masked_assign_(self.stride, mask, self._uniform(p.stride_length))
+        masked_assign_(self.width, m1, self._uniform(p.stance_width, self.width.shape[1]))
+        masked_assign_(self.offsets, m3, self._uniform(p.foot_offset, *self.offsets.shape[1:]))
 
     # ---------------------------------------------------------------------------------------
     # Plan
@@ -373,8 +375,8 @@ class ContactGoalCommand(ContactGoalBase):
             self._sample_plan(env_mask)
         robot = self.env.robot
         # The plan starts where the robot stands, oriented with its yaw.
-        self.origin.copy_(torch.where(env_mask[:, None], robot.root_pos_w[:, :2], self.origin))
-        self.theta0.copy_(torch.where(env_mask, yaw_from_quat(robot.root_quat_w), self.theta0))
+        masked_assign_(self.origin, env_mask[:, None], robot.root_pos_w[:, :2])
+        masked_assign_(self.theta0, env_mask, yaw_from_quat(robot.root_quat_w))
         self.row.masked_fill_(env_mask, 0)
         self.overdue.masked_fill_(env_mask, 0.0)
         self._draw_duration(env_mask, self.params.command_duration)

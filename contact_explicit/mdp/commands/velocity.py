@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import torch
 
 from contact_explicit.managers.command_manager import CommandTerm
+from contact_explicit.utils.batched import masked_assign_, sample_uniform
 
 
 class UniformVelocityCommand(CommandTerm):
@@ -41,10 +42,9 @@ class UniformVelocityCommand(CommandTerm):
         return self.vel_command
 
     def _resample(self, env_mask: torch.Tensor) -> None:
-        new = torch.rand(self.num_envs, 3, device=self.device) * (self._hi - self._lo) + self._lo
+        new = sample_uniform(self._lo, self._hi, (self.num_envs, 3), self.device)
         standing = torch.rand(self.num_envs, device=self.device) < self.params.rel_standing_envs
-        new = new * (~standing)[:, None]
-        self.vel_command.copy_(torch.where(env_mask[:, None], new, self.vel_command))
+        masked_assign_(self.vel_command, env_mask[:, None], new * (~standing)[:, None])
 
     def _update_metrics(self) -> None:
         robot = self.env.robot
