@@ -43,7 +43,7 @@ class ScriptedHands:
     (plain MuJoCo), gravity-compensated because the soft arm PD (kp ~ 14 N m/rad) sags by
     tau_gravity / kp."""
 
-    def __init__(self, task_name: str, overrides: tuple[str, ...] = ()):
+    def __init__(self, task_name: str, overrides: tuple[str, ...] = (), settle_steps: int = 50):
         from contact_explicit.rl.runner import make_env
         from contact_explicit.tasks import load_task
 
@@ -53,6 +53,10 @@ class ScriptedHands:
         env.reset()
         self.mjm, self.arms = env.sim.mj_model, env.action_manager.terms["arms"]
         self.obj = env.objects["object"]
+        # The body spawns above the ground and sinks ~2 cm into its PD stand: solve the IK on the
+        # settled pose, else every hand lands ~3 cm below and ~1 cm ahead of its target.
+        for _ in range(settle_steps):
+            env.step(torch.zeros(1, env.num_actions))
         self.data = mujoco.MjData(self.mjm)
         self.data.qpos[:] = env.sim.qpos[0].numpy()
         self.rest = self.obj.default_pos.numpy().astype(np.float64)

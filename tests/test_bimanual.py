@@ -58,9 +58,9 @@ def test_box_face_points_for_the_hands(bimanual_env):
     pts = contact_locations(ObjectCfg(), np.zeros((2, 3)), np.array([[0, 1, 0], [0, -1, 0]]), 0.005)
     assert np.allclose(pts, [[0, 0.105, 0], [0, -0.105, 0]], atol=1e-9)
     # The command's locations are where the hands' sites (sphere centres, r 0.035) are when the
-    # hands touch those points: repose 4 cm above the faces' centres, reorient 6.5 cm towards the robot.
+    # hands touch those points: repose at the faces' centres, reorient 6.5 cm towards the robot.
     local = bimanual_env.command_manager.get("object_pose").local_contacts
-    assert torch.allclose(local[0], torch.tensor([[0.0, 0.14, 0.04], [0.0, -0.14, 0.04]]), atol=1e-6)
+    assert torch.allclose(local[0], torch.tensor([[0.0, 0.14, 0.0], [0.0, -0.14, 0.0]]), atol=1e-6)
     assert torch.allclose(local[1], torch.tensor([[-0.065, 0.14, 0.0], [-0.065, -0.14, 0.0]]), atol=1e-6)
 
 
@@ -411,38 +411,27 @@ def test_scripted_squeeze_lifts_and_holds_the_box():
     assert hands.env.robot.ee_contact[0].all()
 
 
-def test_the_wrists_hold_a_lifted_box_level():
-    # The grip is rigid: the box turns with the hands. Lifting by hand positions alone lets the
-    # hands pitch with the shoulders and the box with them; the same lift with the hands kept
-    # turned as at the start (IK on position and orientation) keeps it near level.
-    tilts = {}
-    for keep in (False, True):
-        hands = ScriptedHands("Humanoid-Bimanual")
-        for dy, dz, steps in ((0.05, 0.0, 50), (-0.02, 0.0, 50), (-0.02, 0.15, 100), (-0.02, 0.15, 50)):
-            hands.move([[0.0, 0.1 + dy, dz], [0.0, -(0.1 + dy), dz]], steps, keep_orientation=keep)
-        lift = float(hands.obj.pos_w[0, 2]) - hands.rest[2]
-        assert lift > 0.04 and hands.env.robot.ee_contact[0].all(), (keep, lift)
-        tilts[keep] = float(mterms.object_tilt(hands.obj.quat_w)[0])
-    assert tilts[False] > 0.6 and tilts[True] < 0.4, tilts
+def _scripted_lift(grip: float, keep_orientation: bool, squeeze: float = 0.02, lift: float = 0.12):
+    """Approach, squeeze ``squeeze`` into the side faces ``grip`` above the box's centre, lift,
+    hold 1 s (ScriptedHands: IK on the settled body); returns (lift (m), tilt (rad), hand contacts)."""
+    hands = ScriptedHands("Humanoid-Bimanual")
+    for dy, dz, steps in ((0.05, 0.0, 50), (-squeeze, 0.0, 50), (-squeeze, lift, 100), (-squeeze, lift, 50)):
+        hands.move([[0.0, 0.1 + dy, grip + dz], [0.0, -(0.1 + dy), grip + dz]], steps, keep_orientation=keep_orientation)
+    return (float(hands.obj.pos_w[0, 2]) - hands.rest[2], float(mterms.object_tilt(hands.obj.quat_w)[0]),
+            hands.env.robot.ee_contact[0].tolist())
 
 
-def test_a_grip_above_the_centre_of_mass_lifts_the_box_level():
-    # Two point contacts leave the box free to turn about the line between them. Gripped at the
-    # centre of mass it tips as it is lifted; gripped at the repose contacts (4 cm above) it hangs
-    # level below them. Same lift (hands kept turned as at the start), grip height the only change.
-    tilts = {}
-    for grip in (0.0, None):
-        hands = ScriptedHands("Humanoid-Bimanual")
-        if grip is None:  # the task's repose contacts
-            contacts = hands.env.command_manager.get("object_pose").params.repose_contacts
-            assert contacts[0].origin[2] == contacts[1].origin[2] == 0.04
-            grip = 0.04
-        for dy, dz, steps in ((0.05, 0.0, 50), (-0.02, 0.0, 50), (-0.02, 0.12, 100), (-0.02, 0.12, 50)):
-            hands.move([[0.0, 0.1 + dy, grip + dz], [0.0, -(0.1 + dy), grip + dz]], steps, keep_orientation=True)
-        lift = float(hands.obj.pos_w[0, 2]) - hands.rest[2]
-        assert lift > 0.05, (grip, lift)
-        tilts[grip] = float(mterms.object_tilt(hands.obj.quat_w)[0])
-    assert tilts[0.0] > 0.15 and tilts[0.04] < 0.06, tilts
+def test_a_lift_with_the_default_hand_orientation_rests_on_the_forearms():
+    # Squeezing 4 cm into the side faces and lifting 12 cm: by hand positions alone (the IK lets
+    # the hands turn) both hands stay on the box, which they lift; with the hands kept turned as at
+    # the default pose, at the faces' centres as 4 cm above them, the box rises on the forearms
+    # and the hand sensors read no contact. (A level lift on the hands alone needs a wrist
+    # orientation between the two; docs/results.md, fifteenth session.)
+    for grip in (0.0, 0.04):
+        lift, _, contacts = _scripted_lift(grip, keep_orientation=False, squeeze=0.04)
+        assert lift > 0.03 and all(contacts), (grip, lift, contacts)
+        lift, _, contacts = _scripted_lift(grip, keep_orientation=True, squeeze=0.04)
+        assert lift > 0.05 and not any(contacts), (grip, lift, contacts)
 
 
 def test_site_ik_reaches_a_position_and_an_orientation():

@@ -227,7 +227,8 @@ def test_arms_pose_hands_in_front():
     data.qpos[2] -= sole  # qpos starts at qpos0 (the body's pos in the MJCF)
     mujoco.mj_kinematics(m, data)
     pelvis = data.xpos[m.body("pelvis").id]
-    assert 0.75 <= pelvis[2] <= 0.82 and cfg.init_pos[2] - pelvis[2] == pytest.approx(0.02, abs=0.01)
+    # Spawned with the soles just above the ground (no drop onto the stand, no penetration).
+    assert 0.75 <= pelvis[2] <= 0.82 and 0.0 < cfg.init_pos[2] - pelvis[2] < 0.005
     hands = [data.site_xpos[m.site(f"{side}_hand").id] for side in SIDES]
     for hand in hands:
         assert hand[0] > pelvis[0] + 0.15

@@ -17,7 +17,10 @@
 name: g1_arms
 mjcf: g1/g1.xml
 base_body: pelvis
-init_pos: [0.0, 0.0, 0.81]
+# Spawn at the height the stand settles to (soles 0.790 m below the pelvis, 2 mm of PD sag):
+# from 0.81 (g1.yaml) the body falls 2 cm onto its feet in the first 0.08 s of every episode,
+# which moves the hands off where a reset event or a scripted IK put them.
+init_pos: [0.0, 0.0, 0.792]
 init_quat: [1.0, 0.0, 0.0, 0.0]
 default_joint_pos:
   ".*_hip_pitch_joint": -0.15

@@ -44,11 +44,10 @@ env:
         contact_offset: 0.005
         pos_range: {x: [0.0, 0.1], y: [-0.15, 0.15], z: [0.05, 0.25]}
         rot_range: {roll: [-0.6, 0.6], pitch: [-0.6, 0.6], yaw: [-0.6, 0.6]}
-        # Repose grips 4 cm above the box's centre. Two point contacts let the box turn freely about
-        # the line between them: through the centre of mass it tips at the first clumsy lift (0.27
-        # rad for a scripted 12 cm lift), above it the box hangs level like a pendulum (0.02 rad).
-        repose_contacts: [{origin: [0.0, 0.0, 0.04], direction: [0.0, 1.0, 0.0]},
-                          {origin: [0.0, 0.0, 0.04], direction: [0.0, -1.0, 0.0]}]
+        # Repose grips the centres of the two side faces (the command's default repose_contacts),
+        # as the authors did. A grip 4 cm higher (sessions 10-14) rested on a scripted lift whose IK
+        # ran on the unsettled spawn pose; on the settled pose, with the wrists held, it puts the
+        # forearms on the box instead of the hands (tests/test_bimanual.py, docs/results.md).
         reorient_angle: 0.785398
         pos_threshold: 0.05
         rot_threshold: 0.2
