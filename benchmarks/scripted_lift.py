@@ -5,6 +5,7 @@ at rest. It shows what a first, clumsy lift is worth to the policy.
 
     python benchmarks/scripted_lift.py                    # target 15 cm up, rest orientation
     python benchmarks/scripted_lift.py --lift 0.10 --squeeze 0.02
+    python benchmarks/scripted_lift.py --survey           # grip heights x squeezes x wrist modes
 
 ``ScriptedHands`` and ``arm_chains`` also serve the tests (tests/test_bimanual.py) and the reach
 survey (benchmarks/bimanual_reach.py).
@@ -86,6 +87,31 @@ class ScriptedHands:
                 each_step()
 
 
+def lift_trial(grip: float, keep_orientation: bool, squeeze: float = 0.04, lift: float = 0.12,
+               task: str = "Humanoid-Bimanual") -> tuple[float, float, list[bool]]:
+    """Approach, squeeze ``squeeze`` into the side faces ``grip`` above the box's centre, lift by
+    ``lift``, hold 1 s; returns the box's lift (m), its tilt (rad) and the hands' contact sensors."""
+    from contact_explicit.mdp.manipulation import object_tilt
+
+    hands = ScriptedHands(task)
+    for dy, dz, steps in ((0.05, 0.0, 50), (-squeeze, 0.0, 50), (-squeeze, lift, 100), (-squeeze, lift, 50)):
+        hands.move([[0.0, 0.1 + dy, grip + dz], [0.0, -(0.1 + dy), grip + dz]], steps, keep_orientation=keep_orientation)
+    return (float(hands.obj.pos_w[0, 2]) - hands.rest[2], float(object_tilt(hands.obj.quat_w)[0]),
+            hands.env.robot.ee_contact[0].tolist())
+
+
+def survey() -> None:
+    """``lift_trial`` over grip heights, squeezes, lifts and both wrist modes, one line each."""
+    print(f"{'grip (m)':>8s} {'squeeze':>7s} {'lift to':>7s} {'wrists':>6s} {'lift (m)':>8s} {'tilt (rad)':>10s}  hand sensors")
+    for grip in (0.0, 0.04):
+        for squeeze in (0.02, 0.03, 0.04):
+            for lift in (0.10, 0.12):
+                for keep in (False, True):
+                    got, tilt, contacts = lift_trial(grip, keep, squeeze, lift)
+                    print(f"{grip:8.2f} {squeeze:7.2f} {lift:7.2f} {'held' if keep else 'free':>6s} {got:8.3f} {tilt:10.3f}  "
+                          f"{contacts}", flush=True)
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--task", default="Humanoid-Bimanual-Repose")
@@ -94,8 +120,13 @@ def main(argv=None) -> int:
     p.add_argument("--grip_height", type=float, default=None,
                    help="hand targets this far above the box's centre (m); default: the task's repose contacts")
     p.add_argument("--keep_orientation", action="store_true", help="IK also keeps the hands turned as at the start")
+    p.add_argument("--survey", action="store_true",
+                   help="lift trials over grip heights, squeezes and wrist modes (Humanoid-Bimanual), then exit")
     p.add_argument("overrides", nargs="*", help="config overrides key.path=value")
     args = p.parse_args(argv)
+    if args.survey:
+        survey()
+        return 0
 
     from contact_explicit.mdp.manipulation import object_pose_tracking, object_tilt
 

@@ -24,7 +24,7 @@ from contact_explicit.utils.math import (
 )
 from tests.conftest import small_task, train_and_play
 
-from scripted_lift import ScriptedHands, arm_chains
+from scripted_lift import ScriptedHands, arm_chains, lift_trial
 
 SHAPES = [("cuboid", [0.2, 0.2, 0.23]), ("cylinder", [0.06, 0.2]), ("sphere", [0.07])]
 
@@ -411,16 +411,6 @@ def test_scripted_squeeze_lifts_and_holds_the_box():
     assert hands.env.robot.ee_contact[0].all()
 
 
-def _scripted_lift(grip: float, keep_orientation: bool, squeeze: float = 0.02, lift: float = 0.12):
-    """Approach, squeeze ``squeeze`` into the side faces ``grip`` above the box's centre, lift,
-    hold 1 s (ScriptedHands: IK on the settled body); returns (lift (m), tilt (rad), hand contacts)."""
-    hands = ScriptedHands("Humanoid-Bimanual")
-    for dy, dz, steps in ((0.05, 0.0, 50), (-squeeze, 0.0, 50), (-squeeze, lift, 100), (-squeeze, lift, 50)):
-        hands.move([[0.0, 0.1 + dy, grip + dz], [0.0, -(0.1 + dy), grip + dz]], steps, keep_orientation=keep_orientation)
-    return (float(hands.obj.pos_w[0, 2]) - hands.rest[2], float(mterms.object_tilt(hands.obj.quat_w)[0]),
-            hands.env.robot.ee_contact[0].tolist())
-
-
 def test_a_lift_with_the_default_hand_orientation_rests_on_the_forearms():
     # Squeezing 4 cm into the side faces and lifting 12 cm: by hand positions alone (the IK lets
     # the hands turn) both hands stay on the box, which they lift; with the hands kept turned as at
@@ -428,9 +418,9 @@ def test_a_lift_with_the_default_hand_orientation_rests_on_the_forearms():
     # and the hand sensors read no contact. (A level lift on the hands alone needs a wrist
     # orientation between the two; docs/results.md, fifteenth session.)
     for grip in (0.0, 0.04):
-        lift, _, contacts = _scripted_lift(grip, keep_orientation=False, squeeze=0.04)
+        lift, _, contacts = lift_trial(grip, keep_orientation=False, squeeze=0.04)
         assert lift > 0.03 and all(contacts), (grip, lift, contacts)
-        lift, _, contacts = _scripted_lift(grip, keep_orientation=True, squeeze=0.04)
+        lift, _, contacts = lift_trial(grip, keep_orientation=True, squeeze=0.04)
         assert lift > 0.05 and not any(contacts), (grip, lift, contacts)
 
 
