@@ -8,7 +8,7 @@ import torch
 
 from contact_explicit.managers.manager_base import ManagerBase
 from contact_explicit.managers.term_cfg import EventTermCfg
-from contact_explicit.utils.batched import sample_uniform
+from contact_explicit.utils.batched import masked_assign_, sample_uniform
 from contact_explicit.utils.config import ConfigError
 
 if TYPE_CHECKING:
@@ -28,12 +28,13 @@ class EventManager(ManagerBase):
             if cfg.mode == "interval":
                 if cfg.interval_range_s is None:
                     raise ConfigError(f"env.events.{name}: interval events need interval_range_s")
-                self.interval_time_left[name] = self._draw(cfg, torch.ones(env.num_envs, dtype=torch.bool, device=env.device),
-                                                           torch.zeros(env.num_envs, device=env.device))
+                left = self.interval_time_left[name] = torch.zeros(env.num_envs, device=env.device)
+                self._draw(cfg, torch.ones(env.num_envs, dtype=torch.bool, device=env.device), left)
 
-    def _draw(self, cfg: EventTermCfg, mask: torch.Tensor, current: torch.Tensor) -> torch.Tensor:
+    def _draw(self, cfg: EventTermCfg, mask: torch.Tensor, time_left: torch.Tensor) -> None:
+        """Draw a new interval (s) into ``time_left`` (num_envs,) where ``mask`` is set."""
         lo, hi = cfg.interval_range_s
-        return torch.where(mask, sample_uniform(lo, hi, current.shape, current.device), current)
+        masked_assign_(time_left, mask, sample_uniform(lo, hi, time_left.shape, time_left.device))
 
     def apply(self, mode: str, env_mask: torch.Tensor, dt: float = 0.0) -> None:
         """Fire the events of ``mode`` for the environments in ``env_mask`` (interval: due ones)."""
@@ -44,14 +45,14 @@ class EventManager(ManagerBase):
                 left = self.interval_time_left[name]
                 left -= dt
                 due = left <= 0.0
-                left.copy_(self._draw(cfg, due, left))
+                self._draw(cfg, due, left)
                 self.call(name, due)
             else:
                 self.call(name, env_mask)
 
     def reset(self, env_mask: torch.Tensor) -> None:
         for name, left in self.interval_time_left.items():
-            left.copy_(self._draw(self.cfgs[name], env_mask, left))
+            self._draw(self.cfgs[name], env_mask, left)
         self.reset_terms(env_mask)
 
     def table_header(self):
