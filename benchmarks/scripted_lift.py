@@ -54,8 +54,9 @@ class ScriptedHands:
         env.reset()
         self.mjm, self.arms = env.sim.mj_model, env.action_manager.terms["arms"]
         self.obj = env.objects["object"]
-        # The body spawns above the ground and sinks ~2 cm into its PD stand: solve the IK on the
-        # settled pose, else every hand lands ~3 cm below and ~1 cm ahead of its target.
+        # Solve the IK on the pose the body holds on its PD stand, not the spawn pose: any drop or
+        # sag between the two moves every hand off its target (a 2 cm drop put the hands ~3 cm low
+        # and ~1 cm ahead before g1_arms spawned at its settled height).
         for _ in range(settle_steps):
             env.step(torch.zeros(1, env.num_actions))
         self.data = mujoco.MjData(self.mjm)
