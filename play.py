@@ -124,7 +124,7 @@ def play(task: Any, args: argparse.Namespace, checkpoint: Path | None) -> int:
     source = checkpoint if checkpoint is not None else "untrained policy (--random)"
     print(f"[{task.name}] {env.num_envs} envs on {env.device}, policy: {source}")
     if checkpoint is not None:
-        for line in training_config_note(runner.loaded_infos.get("task_cfg"), task):
+        for line in training_config_note(runner.loaded_infos, task, env.robot.cfg):
             print(line)
 
     if args.save_slim and checkpoint is not None:
@@ -170,19 +170,24 @@ def play(task: Any, args: argparse.Namespace, checkpoint: Path | None) -> int:
 PLAY_SETTINGS = ("env.num_envs", "env.log_interval", "env.curriculum")
 
 
-def training_config_note(trained: dict | None, task: Any, most: int = 12) -> list[str]:
-    """Lines naming the env settings in which this run differs from the checkpoint's training
-    config (the user's overrides, or the task changed since the checkpoint was trained), so that
-    a policy played under other settings than it learnt under says so; none when they agree."""
+def training_config_note(infos: dict, task: Any, robot: Any, most: int = 12) -> list[str]:
+    """Lines naming the env and robot settings in which this run differs from the checkpoint's
+    training config (the user's overrides, or the task or robot changed since the checkpoint was
+    trained), so that a policy played under other settings than it learnt under says so; none
+    when they agree."""
+    from contact_explicit.robots.robot_cfg import robot_record
     from contact_explicit.utils.config import config_changes, to_dict
 
-    if not trained or "env" not in trained:  # checkpoints from before configs were saved with them
-        return []
-    changes = [c for c in config_changes(trained["env"], to_dict(task.env), "env.")
-               if not c[0].startswith(PLAY_SETTINGS)]
+    changes = []
+    trained = infos.get("task_cfg")
+    if trained and "env" in trained:  # checkpoints from before configs were saved with them have none
+        changes += [c for c in config_changes(trained["env"], to_dict(task.env), "env.")
+                    if not c[0].startswith(PLAY_SETTINGS)]
+    if infos.get("robot_cfg"):  # older checkpoints have no robot record
+        changes += config_changes(infos["robot_cfg"], robot_record(robot), "robot.")
     if not changes:
         return []
-    lines = [f"[{task.name}] note: {len(changes)} env setting(s) differ from the checkpoint's training config:"]
+    lines = [f"[{task.name}] note: {len(changes)} setting(s) differ from the checkpoint's training config:"]
     lines += [f"    {key}: trained {old!r}, now {new!r}" for key, old, new in changes[:most]]
     if len(changes) > most:
         lines.append(f"    ... and {len(changes) - most} more")

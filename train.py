@@ -91,6 +91,7 @@ def train(task, args) -> int:
     import torch
 
     from contact_explicit.rl.runner import Runner, make_env
+    from contact_explicit.robots.robot_cfg import robot_record
     from contact_explicit.utils.config import to_dict
     from contact_explicit.rl.distributed import distributed_context
 
@@ -118,6 +119,7 @@ def train(task, args) -> int:
     if log_dir is not None:
         log_dir.mkdir(parents=True, exist_ok=True)
         (log_dir / "task.yaml").write_text(yaml.safe_dump(task_dict, sort_keys=False))
+        (log_dir / "robot.yaml").write_text(yaml.safe_dump(robot_record(env.robot.cfg), sort_keys=False))
         print(f"logging to {log_dir}")
     remaining = task.agent.max_iterations - (runner.current_learning_iteration if resume_from else 0)
     try:

@@ -61,9 +61,29 @@ def test_play_names_settings_that_differ_from_training(checkpoint, capsys):
     assert play.main([*run, "env.observations.policy.enable_corruption=false",
                       "env.rewards.track_lin_vel_xy.weight=2.5"]) == 0
     out = capsys.readouterr().out
-    assert "2 env setting(s) differ from the checkpoint's training config" in out
+    assert "2 setting(s) differ from the checkpoint's training config" in out
     assert "env.observations.policy.enable_corruption: trained True, now False" in out
     assert "env.rewards.track_lin_vel_xy.weight: trained 1.5, now 2.5" in out
+
+
+def test_play_names_robot_changes_since_training(checkpoint, tmp_path, capsys):
+    # The robot's YAML is not part of the task config: a spawn height or gain edited after training shows.
+    from contact_explicit.robots.robot_cfg import ROBOT_CFG_DIR, ROBOTS_DIR
+
+    text = (ROBOT_CFG_DIR / "go2.yaml").read_text()
+    edits = {"mjcf: go2/go2.xml": f"mjcf: {ROBOTS_DIR / 'go2/go2.xml'}",
+             "init_pos: [0.0, 0.0, 0.35]": "init_pos: [0.0, 0.0, 0.4]", "kp: 30.0": "kp: 31.0"}
+    for old, new in edits.items():
+        assert text.count(old) == 1, old
+        text = text.replace(old, new)
+    (tmp_path / "go2.yaml").write_text(text)
+    assert play.main(["--task", "Quadruped-Velocity", "--checkpoint", str(checkpoint), "--num_envs", "2",
+                      "--steps", "2", "--device", "cpu", f"env.scene.robot={tmp_path / 'go2.yaml'}"]) == 0
+    out = capsys.readouterr().out
+    assert "env.scene.robot: trained 'go2'" in out
+    assert "robot.init_pos: trained [0.0, 0.0, 0.35], now [0.0, 0.0, 0.4]" in out
+    assert "robot.actuators: trained" in out and "'kp': 31.0" in out
+    assert "robot.mjcf_sha256" not in out  # the same MJCF file, named by another path
 
 
 @pytest.mark.skipif(find_library("EGL") is None, reason="EGL libraries missing (apt-get install libegl1 libgl1-mesa-dri)")

@@ -15,6 +15,7 @@ from rsl_rl.runners import OnPolicyRunner
 
 from contact_explicit.rl.agent_cfg import AgentCfg
 from contact_explicit.rl.storage import use_trajectory_split
+from contact_explicit.robots.robot_cfg import robot_record
 from contact_explicit.utils.config import ConfigError, resolve_callable
 
 
@@ -147,6 +148,8 @@ class Runner(OnPolicyRunner):
                  "curriculum": self.env.curriculum_manager.state_dict()}
         if self.task_dict is not None:
             infos["task_cfg"] = self.task_dict
+        # The task config names its robot; the robot's own YAML and MJCF may change after training.
+        infos["robot_cfg"] = robot_record(self.env.robot.cfg)
         tmp = f"{path}.tmp{os.getpid()}"
         super().save(tmp, infos)
         os.replace(tmp, path)  # a crash mid-write never leaves a truncated checkpoint behind

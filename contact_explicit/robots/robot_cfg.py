@@ -7,10 +7,11 @@ joint names to a value; the first pattern that fully matches a joint wins.
 
 from __future__ import annotations
 
+import hashlib
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from contact_explicit.utils.config import ConfigError, from_dict, load_yaml
+from contact_explicit.utils.config import ConfigError, from_dict, load_yaml, to_dict
 
 #: Folder of the bundled robot MJCF files.
 ROBOTS_DIR = Path(__file__).resolve().parent
@@ -97,3 +98,11 @@ def load_robot_cfg(name: str) -> RobotCfg:
     if not cfg.mjcf_path.is_file():
         raise ConfigError(f"robot '{cfg.name}': MJCF file '{cfg.mjcf_path}' does not exist")
     return cfg
+
+
+def robot_record(cfg: RobotCfg) -> dict:
+    """The robot as a checkpoint records it: its config as plain data plus a digest of its MJCF
+    file, so that a policy played on a robot changed since training (a new spawn height, other
+    gains, an edited model) says so."""
+    digest = hashlib.sha256(cfg.mjcf_path.read_bytes()).hexdigest()[:16] if cfg.mjcf_path.is_file() else None
+    return {**to_dict(cfg), "mjcf_sha256": digest}
