@@ -54,6 +54,8 @@ class ScriptedHands:
         env.reset()
         self.mjm, self.arms = env.sim.mj_model, env.action_manager.terms["arms"]
         self.obj = env.objects["object"]
+        self.half_width = 0.5 * float(self.obj.cfg.size[1])
+        """Half the box's extent between the faces the hands grip (m)."""
         # Solve the IK on the pose the body holds on its PD stand, not the spawn pose: any drop or
         # sag between the two moves every hand off its target (a 2 cm drop put the hands ~3 cm low
         # and ~1 cm ahead before g1_arms spawned at its settled height).
@@ -87,6 +89,19 @@ class ScriptedHands:
             if each_step is not None:
                 each_step()
 
+    def squeeze_lift(self, grip: float = 0.0, squeeze: float = 0.04, lift: float = 0.12,
+                     steps: tuple[int, int, int, int] = (50, 50, 100, 50), approach: float = 0.05,
+                     each_step=None, keep_orientation: bool = False):
+        """The scripted lift, phase by phase: hands ``approach`` outside the side faces, then
+        ``squeeze`` inside them, raised by ``lift``, and held; targets ``grip`` above the box's
+        centre, each phase ``steps[i]`` env steps. A generator: yields each phase's name after it
+        ran, so that callers measure where they like."""
+        for phase, dy, dz, n in zip(("approach", "squeeze", "lift", "hold"), (approach, -squeeze, -squeeze, -squeeze),
+                                    (0.0, 0.0, lift, lift), steps):
+            y, z = self.half_width + dy, grip + dz
+            self.move([[0.0, y, z], [0.0, -y, z]], n, each_step=each_step, keep_orientation=keep_orientation)
+            yield phase
+
 
 def lift_trial(grip: float, keep_orientation: bool, squeeze: float = 0.04, lift: float = 0.12,
                task: str = "Humanoid-Bimanual") -> tuple[float, float, list[bool]]:
@@ -95,8 +110,8 @@ def lift_trial(grip: float, keep_orientation: bool, squeeze: float = 0.04, lift:
     from contact_explicit.mdp.manipulation import object_tilt
 
     hands = ScriptedHands(task)
-    for dy, dz, steps in ((0.05, 0.0, 50), (-squeeze, 0.0, 50), (-squeeze, lift, 100), (-squeeze, lift, 50)):
-        hands.move([[0.0, 0.1 + dy, grip + dz], [0.0, -(0.1 + dy), grip + dz]], steps, keep_orientation=keep_orientation)
+    for _ in hands.squeeze_lift(grip, squeeze, lift, keep_orientation=keep_orientation):
+        pass
     return (float(hands.obj.pos_w[0, 2]) - hands.rest[2], float(object_tilt(hands.obj.quat_w)[0]),
             hands.env.robot.ee_contact[0].tolist())
 
@@ -136,7 +151,6 @@ def main(argv=None) -> int:
     cmd = env.command_manager.get("object_pose")
     pose_cfg = env.reward_manager.cfgs["object_pose"]
     target = torch.tensor(hands.rest, dtype=torch.float32) + torch.tensor([0.0, 0.0, args.lift])
-    half = 0.5 * float(env.objects["object"].cfg.size[1])
     grip = cmd.params.repose_contacts[0].origin[2] if args.grip_height is None else args.grip_height
 
     def pin_target():  # the command would draw its own targets; keep this one
@@ -153,12 +167,8 @@ def main(argv=None) -> int:
           f"pose reward per step with the box at rest {at_rest:.3f} (weight included)")
     print(f"{'phase':10s} {'lift (m)':>9s} {'tilt (rad)':>10s} {'pos err (m)':>11s} {'rot err (rad)':>13s} "
           f"{'pose reward':>11s} {'hands on box':>12s}")
-    sq = args.squeeze
-    for phase, dy, dz, steps in (("approach", 0.05, 0.0, 50), ("squeeze", -sq, 0.0, 50), ("lift", -sq, args.lift, 100),
-                                 ("hold", -sq, args.lift, 100)):
-        z = dz + grip
-        hands.move([[0.0, half + dy, z], [0.0, -(half + dy), z]], steps, each_step=pin_target,
-                   keep_orientation=args.keep_orientation)
+    for phase in hands.squeeze_lift(grip, args.squeeze, args.lift, steps=(50, 50, 100, 100), each_step=pin_target,
+                                    keep_orientation=args.keep_orientation):
         lift = float(hands.obj.pos_w[0, 2]) - hands.rest[2]
         print(f"{phase:10s} {lift:9.3f} {float(object_tilt(hands.obj.quat_w)[0]):10.3f} {float(cmd.pos_error[0]):11.3f} "
               f"{float(cmd.rot_error[0]):13.3f} {pose_reward():11.3f} {str(env.robot.ee_contact[0].tolist()):>12s}")

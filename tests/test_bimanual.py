@@ -400,9 +400,7 @@ def test_scripted_squeeze_lifts_and_holds_the_box():
     # Repose is physically possible: squeeze 4 cm into the side faces, raise 15 cm, hold.
     hands = ScriptedHands("Humanoid-Bimanual")
     heights = {}
-    for phase, dy, dz, steps in (("approach", 0.05, 0.0, 50), ("squeeze", -0.04, 0.0, 50), ("lift", -0.04, 0.15, 100),
-                                 ("hold", -0.04, 0.15, 50)):
-        hands.move([[0.0, 0.1 + dy, dz], [0.0, -(0.1 + dy), dz]], steps)
+    for phase in hands.squeeze_lift(squeeze=0.04, lift=0.15):
         heights[phase] = float(hands.obj.pos_w[0, 2]) - hands.rest[2]
     assert abs(heights["approach"]) < 0.005, heights          # untouched before the squeeze
     # Lifted (3-8 cm over start-up friction draws: the soft PD lags the targets), then carried for
@@ -552,8 +550,8 @@ def test_a_scripted_lift_reaches_the_curriculums_first_goals_but_not_the_full_ra
         cmd.params.rot_threshold = 0.25
         cmd.set_range_scale(scale)
         cmd.reset(torch.ones(1, dtype=torch.bool))         # targets from the rescaled bank
-        for dy, dz, steps in ((0.05, 0.0, 60), (-0.02, 0.0, 50), (-0.02, 0.12, 100), (-0.02, 0.12, 300)):
-            hands.move([[0.0, 0.1 + dy, dz], [0.0, -(0.1 + dy), dz]], steps, keep_orientation=True)
+        for _ in hands.squeeze_lift(squeeze=0.02, lift=0.12, steps=(60, 50, 100, 300), keep_orientation=True):
+            pass
         goals[scale] = int(cmd.metrics["pose_goals_reached"][0])
         # Hold commands of 1-1.5 s: at most one goal per command.
         assert goals[scale] <= int(cmd.row[0]) - 1, (goals, int(cmd.row[0]))
