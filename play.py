@@ -176,13 +176,15 @@ def training_config_note(infos: dict, task: Any, robot: Any, most: int = 12) -> 
     trained), so that a policy played under other settings than it learnt under says so; none
     when they agree."""
     from contact_explicit.robots.robot_cfg import robot_record
-    from contact_explicit.utils.config import config_changes, to_dict
+    from contact_explicit.utils.config import MISSING, config_changes, to_dict
 
     changes = []
     trained = infos.get("task_cfg")
     if trained and "env" in trained:  # checkpoints from before configs were saved with them have none
+        # A key added since the checkpoint, left at None, keeps the behaviour it was trained with
+        # (None defaults mean "as before": the robot's integrator, the scene's sizes...).
         changes += [c for c in config_changes(trained["env"], to_dict(task.env), "env.")
-                    if not c[0].startswith(PLAY_SETTINGS)]
+                    if not c[0].startswith(PLAY_SETTINGS) and not (c[1] == MISSING and c[2] is None)]
     if infos.get("robot_cfg"):  # older checkpoints have no robot record
         changes += config_changes(infos["robot_cfg"], robot_record(robot), "robot.")
     if not changes:

@@ -112,6 +112,8 @@ def train(task, args) -> int:
         runner.load(str(resume_from))
         runner.current_learning_iteration += 1
         print(f"resumed from {resume_from} at iteration {runner.current_learning_iteration}")
+        if runner.loaded_infos.get("slim"):
+            print(f"note: '{resume_from}' is a slim checkpoint (no optimizer state): the optimizer starts afresh")
     elif args.init_from:
         infos = runner.init_from(args.init_from)
         print(f"initialised from {args.init_from} (trained for {infos.get('task', 'an unnamed task')}): "

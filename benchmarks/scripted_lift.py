@@ -25,6 +25,12 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from contact_explicit.sim.kinematics import chain_joints, gravity_held_targets, site_ik  # noqa: E402
 
+#: How the IK turns the hands: not at all (positions only), kept as at the start, or kept only
+#: about the axis through both hands, about which two point grips would let the box swing.
+WRIST_MODES = ("free", "held", "grip_axis")
+#: The world axis through both hands' grip points (the box's side-face normals at rest).
+GRIP_AXIS = np.array([[0.0, 1.0, 0.0]])
+
 
 def driven_joints(env, action: str = "arms") -> list[int]:
     """MuJoCo joint ids of the joints that action term ``action`` drives, in its order."""
@@ -74,14 +80,17 @@ class ScriptedHands:
             mujoco.mju_mat2Quat(q, self.data.site_xmat[site])
             self.start_quats.append(q)
 
-    def move(self, hand_offsets: list[list[float]], steps: int, each_step=None, keep_orientation: bool = False) -> None:
+    def move(self, hand_offsets: list[list[float]], steps: int, each_step=None, wrists: str = "free") -> None:
         """Hold each hand's target (offset from the object's rest centre, world frame) for
         ``steps`` env steps, calling ``each_step()`` after every step; with ``keep_orientation``
         the IK also keeps each hand turned as at the default pose."""
         mjm, data, arms = self.mjm, self.data, self.arms
+        if wrists not in WRIST_MODES:
+            raise ValueError(f"wrists='{wrists}'; valid: {', '.join(WRIST_MODES)}")
         for e, (site, joints, offset) in enumerate(zip(self.env.robot.ee_site_ids, self._chains, hand_offsets)):
             site_ik(mjm, data, site, joints, self.rest + offset,
-                    target_quat=self.start_quats[e] if keep_orientation else None)
+                    target_quat=None if wrists == "free" else self.start_quats[e],
+                    rot_axes=GRIP_AXIS if wrists == "grip_axis" else None)
         q = gravity_held_targets(mjm, data, self._driven, arms.actuator_ids)
         action = torch.tensor((q - arms.offset.numpy()) / arms.params.scale, dtype=torch.float32)[None]
         for _ in range(steps):
@@ -91,7 +100,7 @@ class ScriptedHands:
 
     def squeeze_lift(self, grip: float = 0.0, squeeze: float = 0.04, lift: float = 0.12,
                      steps: tuple[int, int, int, int] = (50, 50, 100, 50), approach: float = 0.05,
-                     each_step=None, keep_orientation: bool = False):
+                     each_step=None, wrists: str = "free"):
         """The scripted lift, phase by phase: hands ``approach`` outside the side faces, then
         ``squeeze`` inside them, raised by ``lift``, and held; targets ``grip`` above the box's
         centre, each phase ``steps[i]`` env steps. A generator: yields each phase's name after it
@@ -99,18 +108,18 @@ class ScriptedHands:
         for phase, dy, dz, n in zip(("approach", "squeeze", "lift", "hold"), (approach, -squeeze, -squeeze, -squeeze),
                                     (0.0, 0.0, lift, lift), steps):
             y, z = self.half_width + dy, grip + dz
-            self.move([[0.0, y, z], [0.0, -y, z]], n, each_step=each_step, keep_orientation=keep_orientation)
+            self.move([[0.0, y, z], [0.0, -y, z]], n, each_step=each_step, wrists=wrists)
             yield phase
 
 
-def lift_trial(grip: float, keep_orientation: bool, squeeze: float = 0.04, lift: float = 0.12,
+def lift_trial(grip: float, wrists: str, squeeze: float = 0.04, lift: float = 0.12,
                task: str = "Humanoid-Bimanual") -> tuple[float, float, list[bool]]:
     """Approach, squeeze ``squeeze`` into the side faces ``grip`` above the box's centre, lift by
     ``lift``, hold 1 s; returns the box's lift (m), its tilt (rad) and the hands' contact sensors."""
     from contact_explicit.mdp.manipulation import object_tilt
 
     hands = ScriptedHands(task)
-    for _ in hands.squeeze_lift(grip, squeeze, lift, keep_orientation=keep_orientation):
+    for _ in hands.squeeze_lift(grip, squeeze, lift, wrists=wrists):
         pass
     return (float(hands.obj.pos_w[0, 2]) - hands.rest[2], float(object_tilt(hands.obj.quat_w)[0]),
             hands.env.robot.ee_contact[0].tolist())
@@ -122,9 +131,9 @@ def survey() -> None:
     for grip in (0.0, 0.04):
         for squeeze in (0.02, 0.03, 0.04):
             for lift in (0.10, 0.12):
-                for keep in (False, True):
-                    got, tilt, contacts = lift_trial(grip, keep, squeeze, lift)
-                    print(f"{grip:8.2f} {squeeze:7.2f} {lift:7.2f} {'held' if keep else 'free':>6s} {got:8.3f} {tilt:10.3f}  "
+                for wrists in WRIST_MODES:
+                    got, tilt, contacts = lift_trial(grip, wrists, squeeze, lift)
+                    print(f"{grip:8.2f} {squeeze:7.2f} {lift:7.2f} {wrists:>9s} {got:8.3f} {tilt:10.3f}  "
                           f"{contacts}", flush=True)
 
 
@@ -135,7 +144,11 @@ def main(argv=None) -> int:
     p.add_argument("--squeeze", type=float, default=0.04, help="hand targets this far inside the faces (m)")
     p.add_argument("--grip_height", type=float, default=None,
                    help="hand targets this far above the box's centre (m); default: the task's repose contacts")
-    p.add_argument("--keep_orientation", action="store_true", help="IK also keeps the hands turned as at the start")
+    p.add_argument("--wrists", choices=WRIST_MODES, default="free",
+                   help="free: the IK places the hands only; held: it also keeps them turned as at the start; "
+                        "grip_axis: it keeps their turn about the axis through both hands (world y) only")
+    p.add_argument("--keep_orientation", action="store_const", const="held", dest="wrists",
+                   help="the same as --wrists held")
     p.add_argument("--survey", action="store_true",
                    help="lift trials over grip heights, squeezes and wrist modes (Humanoid-Bimanual), then exit")
     p.add_argument("overrides", nargs="*", help="config overrides key.path=value")
@@ -168,7 +181,7 @@ def main(argv=None) -> int:
     print(f"{'phase':10s} {'lift (m)':>9s} {'tilt (rad)':>10s} {'pos err (m)':>11s} {'rot err (rad)':>13s} "
           f"{'pose reward':>11s} {'hands on box':>12s}")
     for phase in hands.squeeze_lift(grip, args.squeeze, args.lift, steps=(50, 50, 100, 100), each_step=pin_target,
-                                    keep_orientation=args.keep_orientation):
+                                    wrists=args.wrists):
         lift = float(hands.obj.pos_w[0, 2]) - hands.rest[2]
         print(f"{phase:10s} {lift:9.3f} {float(object_tilt(hands.obj.quat_w)[0]):10.3f} {float(cmd.pos_error[0]):11.3f} "
               f"{float(cmd.rot_error[0]):13.3f} {pose_reward():11.3f} {str(env.robot.ee_contact[0].tolist()):>12s}")

@@ -8,6 +8,7 @@ import re
 import mujoco
 import numpy as np
 
+from contact_explicit.robots.robot_cfg import INTEGRATORS
 from contact_explicit.sim.scene import _apply_actuator_gains
 
 
@@ -20,6 +21,7 @@ def plain_model(cfg, dt: float, gains: bool = True) -> mujoco.MjModel:
                             contype=1, conaffinity=1)
     model = spec.compile()
     model.opt.timestep = dt
+    model.opt.integrator = INTEGRATORS[cfg.integrator]  # what the robot's gains are stable under
     return model
 
 

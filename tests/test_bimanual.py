@@ -58,9 +58,9 @@ def test_box_face_points_for_the_hands(bimanual_env):
     pts = contact_locations(ObjectCfg(), np.zeros((2, 3)), np.array([[0, 1, 0], [0, -1, 0]]), 0.005)
     assert np.allclose(pts, [[0, 0.105, 0], [0, -0.105, 0]], atol=1e-9)
     # The command's locations are where the hands' sites (sphere centres, r 0.035) are when the
-    # hands touch those points: repose at the faces' centres, reorient 6.5 cm towards the robot.
+    # hands touch those points: repose 4 cm above the faces' centres, reorient 6.5 cm towards the robot.
     local = bimanual_env.command_manager.get("object_pose").local_contacts
-    assert torch.allclose(local[0], torch.tensor([[0.0, 0.14, 0.0], [0.0, -0.14, 0.0]]), atol=1e-6)
+    assert torch.allclose(local[0], torch.tensor([[0.0, 0.14, 0.04], [0.0, -0.14, 0.04]]), atol=1e-6)
     assert torch.allclose(local[1], torch.tensor([[-0.065, 0.14, 0.0], [-0.065, -0.14, 0.0]]), atol=1e-6)
 
 
@@ -409,17 +409,28 @@ def test_scripted_squeeze_lifts_and_holds_the_box():
     assert hands.env.robot.ee_contact[0].all()
 
 
-def test_a_lift_with_the_default_hand_orientation_rests_on_the_forearms():
-    # Squeezing 4 cm into the side faces and lifting 12 cm: by hand positions alone (the IK lets
-    # the hands turn) both hands stay on the box, which they lift; with the hands kept turned as at
-    # the default pose, at the faces' centres as 4 cm above them, the box rises on the forearms
-    # and the hand sensors read no contact. (A level lift on the hands alone needs a wrist
-    # orientation between the two; docs/results.md, fifteenth session.)
-    for grip in (0.0, 0.04):
-        lift, _, contacts = lift_trial(grip, keep_orientation=False, squeeze=0.04)
-        assert lift > 0.03 and all(contacts), (grip, lift, contacts)
-        lift, _, contacts = lift_trial(grip, keep_orientation=True, squeeze=0.04)
-        assert lift > 0.05 and not any(contacts), (grip, lift, contacts)
+def test_the_stand_holds_the_pelvis_while_the_arms_reach_out():
+    # Hands sent from the default pose to beside the box: the legs' and waist's damped PD keep the
+    # pelvis within 1.5 cm and still within a second (at g1.yaml's explicit-Euler gains it
+    # swung 3.3 cm, barely damped, moving every hand 5 cm off its target).
+    from stand_sway import stand_sway
+
+    out = stand_sway("Humanoid-Bimanual")
+    assert np.abs(out["pelvis"][:, 0]).max() < 0.015, out["pelvis"][:, 0].max()
+    assert out["pelvis"][-50:, 0].std() < 0.002 and np.abs(out["pitch"]).max() < 0.03
+    assert out["hand_error"][-1].max() < 0.025, out["hand_error"][-1]
+
+
+def test_a_lift_on_the_hands_above_the_centre_of_mass_stays_level():
+    # Two point grips let the box swing about the line through them. Squeezed 4 cm into the side
+    # faces at the repose grip (4 cm above the centre) and lifted 12 cm by hand positions alone,
+    # the box hangs level between both hands; gripped at the faces' centres it tips.
+    contacts = ScriptedHands("Humanoid-Bimanual").env.command_manager.get("object_pose").params.repose_contacts
+    assert contacts[0].origin[2] == contacts[1].origin[2] == 0.04
+    lift, tilt, hands_on = lift_trial(0.04, wrists="free", squeeze=0.04)
+    assert lift > 0.06 and tilt < 0.15 and all(hands_on), (lift, tilt, hands_on)
+    lift, tilt, hands_on = lift_trial(0.0, wrists="free", squeeze=0.04)
+    assert lift > 0.06 and tilt > 0.25, (lift, tilt, hands_on)
 
 
 def test_site_ik_reaches_a_position_and_an_orientation():
@@ -439,13 +450,15 @@ def test_site_ik_reaches_a_position_and_an_orientation():
 def test_scripted_twist_turns_the_box_on_the_table():
     # Reorient is physically possible from the command's own contact points (both 6.5 cm towards
     # the robot): press the side faces there, slide the left hand 12 cm towards the robot and the
-    # right hand 12 cm away, let go. Friction turns the box the way the task asks (positive yaw)
-    # by the whole 45 degrees of a hold in one stroke, upright and on the table.
+    # right hand 12 cm away, let go. Friction turns the box the way the task asks (positive yaw),
+    # in one stroke to within the task's rotation threshold (0.2 rad) of a hold's 45 degrees,
+    # upright and on the table.
     hands = ScriptedHands("Humanoid-Bimanual")
     x_left, x_right = hands.env.command_manager.get("object_pose").local_contacts[1, :, 0].tolist()
     for dy, dx, steps in ((0.05, 0.0, 50), (-0.04, 0.0, 50), (-0.04, -0.12, 100), (0.06, -0.12, 50)):
         hands.move([[x_left + dx, 0.1 + dy, 0.0], [x_right - dx, -(0.1 + dy), 0.0]], steps)
-    assert float(yaw_from_quat(hands.obj.quat_w)[0]) > 0.7
+    cmd = hands.env.command_manager.get("object_pose")
+    assert float(yaw_from_quat(hands.obj.quat_w)[0]) > cmd.params.reorient_angle - cmd.params.rot_threshold
     assert float(mterms.object_tilt(hands.obj.quat_w)[0]) < 0.05
     assert abs(float(hands.obj.pos_w[0, 2]) - hands.rest[2]) < 0.01
     assert float((hands.obj.pos_w[0, :2] - torch.tensor(hands.rest[:2])).norm()) < 0.1
@@ -537,20 +550,21 @@ def test_video_markers_show_the_hands_goals_and_the_target_pose(bimanual_env):
 
 
 def test_a_scripted_lift_reaches_the_curriculums_first_goals_but_not_the_full_ranges():
-    # The curriculum's start pays the goal bonus for a lift that a script manages (squeeze, lift
-    # with the hands kept turned as at the start, hold): at least the 3 goals per episode that
-    # widen the ranges, one per hold command that ends with the box on target. The same lift
-    # against targets from the full training ranges reaches fewer. The script's box hangs tilted
-    # by 0.21-0.24 rad (the pose a policy would correct), so the rotation threshold is 0.25 here.
+    # The curriculum's start pays the goal bonus for a lift that a script manages (squeeze at the
+    # repose grip, lift, hold): at least the 3 goals per episode that widen the ranges, one per
+    # hold command that ends with the box on target. The same lift against targets from the full
+    # training ranges reaches fewer. The task's own thresholds; the open-loop script needs a firm
+    # squeeze (6 cm) to keep the box's slow turn between the point grips within 0.2 rad (at 3 cm
+    # it reaches no goal: 0.21 rad after 4 s).
     goals = {}
     for scale in (0.0, 1.0):
         hands = ScriptedHands("Humanoid-Bimanual-Repose")
         cmd = hands.env.command_manager.get("object_pose")
         assert float(cmd.range_scale) == 0.0               # the task's curriculum starts at 0
-        cmd.params.rot_threshold = 0.25
         cmd.set_range_scale(scale)
         cmd.reset(torch.ones(1, dtype=torch.bool))         # targets from the rescaled bank
-        for _ in hands.squeeze_lift(squeeze=0.02, lift=0.12, steps=(60, 50, 100, 300), keep_orientation=True):
+        grip = cmd.params.repose_contacts[0].origin[2]
+        for _ in hands.squeeze_lift(grip, squeeze=0.06, lift=0.12, steps=(60, 50, 100, 300)):
             pass
         goals[scale] = int(cmd.metrics["pose_goals_reached"][0])
         # Hold commands of 1-1.5 s: at most one goal per command.

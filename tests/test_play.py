@@ -152,3 +152,17 @@ def test_warp_kernels_compile_ahead_of_time_for_the_gpu(tmp_path):
     (folder,) = folders
     assert {f"{folder}/{folder}.sm90.cubin", f"{folder}/{folder}.sm90.ptx"} <= set(names)
     assert any(n.endswith(".meta") for n in names)
+
+
+def test_settings_added_since_training_at_their_none_default_are_not_noted():
+    from contact_explicit.tasks import load_task
+    from contact_explicit.utils.config import to_dict
+
+    task = load_task("Quadruped-Velocity")
+    trained = to_dict(task)
+    del trained["env"]["sim"]["integrator"]        # a checkpoint from before the key existed
+    assert task.env.sim.integrator is None         # "the robot's", as it was
+    assert play.training_config_note({"task_cfg": trained}, task, robot=None) == []
+    del trained["env"]["sim"]["cone"]              # absent, but now set to a value: noted
+    (head, line) = play.training_config_note({"task_cfg": trained}, task, robot=None)
+    assert "1 setting(s) differ" in head and "env.sim.cone: trained '(absent)', now 'pyramidal'" in line

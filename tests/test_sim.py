@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import torch
 
-from contact_explicit.robots.robot_cfg import load_robot_cfg
+from contact_explicit.robots.robot_cfg import INTEGRATORS, load_robot_cfg
 from contact_explicit.sim import SceneCfg, SimCfg, Simulation, build_scene
 from contact_explicit.sim.objects import ObjectCfg, TableCfg
 from contact_explicit.sim.scene import ContactSensorCfg
@@ -32,10 +32,12 @@ def _initial_qpos(mjm, num_worlds):
     return q
 
 
-def test_physics_matches_plain_mujoco(scene):
-    mjm = scene.model
+@pytest.mark.parametrize("integrator", ["euler", "implicitfast"])
+def test_physics_matches_plain_mujoco(scene, integrator):
+    mjm = copy.deepcopy(scene.model)  # Simulation writes its options into the model
     n, env_steps = 3, 10
-    sim = Simulation(mjm, SimCfg(decimation=4), num_envs=n, device="cpu")
+    sim = Simulation(mjm, SimCfg(decimation=4, integrator=integrator), num_envs=n, device="cpu")
+    assert mjm.opt.integrator == INTEGRATORS[integrator]  # plain MuJoCo below steps the same options
     q0 = _initial_qpos(mjm, n)
     ctrl = q0[:, 7:] + 0.2 * np.random.default_rng(0).uniform(-1, 1, (n, mjm.nu))
     sim.qpos[:] = torch.tensor(q0, dtype=torch.float32)
@@ -101,6 +103,19 @@ def test_bad_solver_options_name_the_key(scene):
         Simulation(copy.deepcopy(scene.model), SimCfg(impratio=0.0), num_envs=1, device="cpu")
     with pytest.raises(ConfigError, match="sim.cone: unknown cone 'round'; valid: pyramidal, elliptic"):
         Simulation(copy.deepcopy(scene.model), SimCfg(cone="round"), num_envs=1, device="cpu")
+    with pytest.raises(ConfigError, match="sim.integrator: unknown integrator 'rk5'; valid: euler, implicitfast"):
+        Simulation(copy.deepcopy(scene.model), SimCfg(integrator="rk5"), num_envs=1, device="cpu")
+
+
+def test_the_scene_integrates_as_its_robot_asks(tmp_path):
+    # g1_arms' stand has a kd that only implicit integration of the actuators keeps stable.
+    assert build_scene(SceneCfg(robot="go2")).model.opt.integrator == mujoco.mjtIntegrator.mjINT_EULER
+    assert build_scene(SceneCfg(robot="g1_arms")).model.opt.integrator == mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    robot = load_robot_cfg("go2")
+    bad = tmp_path / "go2.yaml"
+    bad.write_text(f"name: go2\nmjcf: {robot.mjcf_path}\nbase_body: base\ninit_pos: [0, 0, 0.35]\nintegrator: rk4\n")
+    with pytest.raises(ConfigError, match="robot 'go2': unknown integrator 'rk4'; valid: euler, implicitfast"):
+        load_robot_cfg(str(bad))
 
 
 def test_mjcf_that_fails_to_compile_is_reported(tmp_path):

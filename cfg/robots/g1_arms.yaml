@@ -17,6 +17,8 @@
 name: g1_arms
 mjcf: g1/g1.xml
 base_body: pelvis
+# The stand's kd (below) is stable only with the actuators' velocity terms integrated implicitly.
+integrator: implicitfast
 # Spawn at the height the stand settles to (soles 0.790 m below the pelvis, 2 mm of PD sag):
 # from 0.81 (g1.yaml) the body falls 2 cm onto its feet in the first 0.08 s of every episode,
 # which moves the hands off where a reset event or a scripted IK put them.
@@ -31,23 +33,27 @@ default_joint_pos:
   ".*_shoulder_pitch_joint": -0.3
   ".*_elbow_joint": 0.9
 actuators:
-  # legs and waist: stiff fixed PD holding the default pose (stiffer than g1.yaml, which the
-  # PD stand already needs, see there; kd capped by explicit-Euler stability of the light ankle)
+  # legs and waist: stiff, damped fixed PD holding the default pose. A stand at g1.yaml's gains
+  # (kp 300-400, kd 2-8, the kd that explicit Euler allows the light ankle) rocks on its ankles
+  # whenever the arms move: damping ratio ~0.015, the pelvis swings 3 cm and pitches 0.065 rad,
+  # the hands 5 cm, for seconds (benchmarks/stand_sway.py). Twice the stiffness and 20 times the
+  # damping keep the pelvis within 1 cm. Such kd is stable only with the actuators' velocity
+  # terms integrated implicitly (integrator below).
   - joints: ".*_hip_(pitch|roll|yaw)_joint"
-    kp: 300.0
-    kd: 6.0
+    kp: 600.0
+    kd: 120.0
   - joints: ".*_knee_joint"
-    kp: 400.0
-    kd: 8.0
+    kp: 800.0
+    kd: 160.0
   - joints: ".*_ankle_pitch_joint"
-    kp: 400.0
-    kd: 2.0
+    kp: 800.0
+    kd: 40.0
   - joints: ".*_ankle_roll_joint"
-    kp: 150.0
-    kd: 2.0
-  - joints: "waist_.*_joint"
     kp: 300.0
-    kd: 6.0
+    kd: 40.0
+  - joints: "waist_.*_joint"
+    kp: 600.0
+    kd: 120.0
   # arms: armature * omega^2, 2 * armature * omega
   - joints: ".*_(shoulder_(pitch|roll|yaw)|elbow|wrist_roll)_joint"
     kp: 14.212

@@ -44,10 +44,12 @@ env:
         contact_offset: 0.005
         pos_range: {x: [0.0, 0.1], y: [-0.15, 0.15], z: [0.05, 0.25]}
         rot_range: {roll: [-0.6, 0.6], pitch: [-0.6, 0.6], yaw: [-0.6, 0.6]}
-        # Repose grips the centres of the two side faces (the command's default repose_contacts),
-        # as the authors did. A grip 4 cm higher (sessions 10-14) rested on a scripted lift whose IK
-        # ran on the unsettled spawn pose; on the settled pose, with the wrists held, it puts the
-        # forearms on the box instead of the hands (tests/test_bimanual.py, docs/results.md).
+        # Repose grips the side faces 4 cm above the box's centre: two point grips let the box
+        # swing about the line through them, and with the centre of mass below that line it hangs
+        # level (a scripted lift on the hands alone tilts it 0.06-0.11 rad, 0.29-0.65 rad at the
+        # faces' centres; tests/test_bimanual.py, docs/results.md, sixteenth session).
+        repose_contacts: [{origin: [0.0, 0.0, 0.04], direction: [0.0, 1.0, 0.0]},
+                          {origin: [0.0, 0.0, 0.04], direction: [0.0, -1.0, 0.0]}]
         reorient_angle: 0.785398
         pos_threshold: 0.05
         rot_threshold: 0.2

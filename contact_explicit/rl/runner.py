@@ -160,8 +160,6 @@ class Runner(OnPolicyRunner):
         if load_cfg is None and infos.get("slim"):
             # A slim checkpoint has the networks but no optimizer state: Adam starts afresh.
             load_cfg = {"actor": True, "critic": True, "optimizer": False, "iteration": True}
-            print(f"note: '{path}' is a slim checkpoint (no optimizer state): training resumed from it starts "
-                  "the optimizer afresh")
         # rsl-rl's OnPolicyRunner.load, on the dict already read (it would read the file again).
         if self.alg.load(data, load_cfg, strict):
             self.current_learning_iteration = data["iter"]

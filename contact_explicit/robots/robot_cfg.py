@@ -11,8 +11,12 @@ import hashlib
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import mujoco
+
 from contact_explicit.utils.config import ConfigError, from_dict, load_yaml, to_dict
 
+#: Integrators a robot's gains or a task may ask for (mujoco-warp also has RK4, which contacts make costly).
+INTEGRATORS = {"euler": mujoco.mjtIntegrator.mjINT_EULER, "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST}
 #: Folder of the bundled robot MJCF files.
 ROBOTS_DIR = Path(__file__).resolve().parent
 #: Folder of the bundled robot YAML files.
@@ -69,6 +73,9 @@ class RobotCfg:
     """End-effectors in the order used by contact goals and observations."""
     fixed_base: bool = False
     """Weld the base to the world (no free joint) for manipulation on a fixed stand."""
+    integrator: str = "euler"
+    """Integrator the PD gains are stable under: euler, or implicitfast for a kd beyond explicit
+    Euler's limit (kp dt^2 / I + 2 kd dt / I < 4 on the lightest link); a task's sim.integrator overrides it."""
 
     @property
     def mjcf_path(self) -> Path:
@@ -80,6 +87,8 @@ class RobotCfg:
             raise ConfigError(f"robot '{self.name}': init_pos must have 3 values, got {self.init_pos}")
         if len(self.init_quat) != 4:
             raise ConfigError(f"robot '{self.name}': init_quat must have 4 values, got {self.init_quat}")
+        if self.integrator not in INTEGRATORS:
+            raise ConfigError(f"robot '{self.name}': unknown integrator '{self.integrator}'; valid: {', '.join(INTEGRATORS)}")
 
 
 def available_robots() -> list[str]:

@@ -19,26 +19,28 @@ def _rotation_error(target_quat: np.ndarray, xmat: np.ndarray) -> np.ndarray:
 
 def site_ik(mjm: mujoco.MjModel, data: mujoco.MjData, site: int, joints: list[int], target: np.ndarray,
             iters: int = 300, damping: float = 1e-4, target_quat: np.ndarray | None = None,
-            rot_weight: float = 0.1) -> float:
+            rot_weight: float = 0.1, rot_axes: np.ndarray | None = None) -> float:
     """Move ``site`` towards ``target`` (world frame, (3,)) by damped least squares over the hinge
     or slide ``joints`` (MuJoCo joint ids), within their limits, starting from ``data.qpos``,
     which is left at the solution; with ``target_quat`` (wxyz) also turn the site's frame towards
-    it (rotation error weighted by ``rot_weight`` m/rad against position). Returns the distance
-    (m) left between site and target."""
+    it (rotation error weighted by ``rot_weight`` m/rad against position), about the world axes
+    ``rot_axes`` ((k, 3) unit rows) only when given, freely about the others. Returns the
+    distance (m) left between site and target."""
     qadr, dadr = mjm.jnt_qposadr[joints], mjm.jnt_dofadr[joints]
     lo, hi = mjm.jnt_range[joints].T
     jac = np.zeros((3, mjm.nv))
     jacr = np.zeros((3, mjm.nv))
     target = np.asarray(target, dtype=np.float64)
-    rows = 3 if target_quat is None else 6
+    axes = np.eye(3) if rot_axes is None else np.atleast_2d(np.asarray(rot_axes, dtype=np.float64))
+    rows = 3 if target_quat is None else 3 + len(axes)
     for _ in range(iters):
         mujoco.mj_kinematics(mjm, data)
         mujoco.mj_comPos(mjm, data)
         mujoco.mj_jacSite(mjm, data, jac, jacr, site)
         j, err = jac[:, dadr], target - data.site_xpos[site]
         if target_quat is not None:
-            j = np.vstack([j, rot_weight * jacr[:, dadr]])
-            err = np.concatenate([err, rot_weight * _rotation_error(target_quat, data.site_xmat[site])])
+            j = np.vstack([j, rot_weight * axes @ jacr[:, dadr]])
+            err = np.concatenate([err, rot_weight * axes @ _rotation_error(target_quat, data.site_xmat[site])])
         step = j.T @ np.linalg.solve(j @ j.T + damping * np.eye(rows), err)
         # Half steps: full Gauss-Newton steps overshoot near the joint limits.
         data.qpos[qadr] = np.clip(data.qpos[qadr] + 0.5 * step, lo, hi)

@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 import mujoco
 import torch
 
-from contact_explicit.robots.robot_cfg import RobotCfg, load_robot_cfg
+from contact_explicit.robots.robot_cfg import INTEGRATORS, RobotCfg, load_robot_cfg
 from contact_explicit.sim.objects import ObjectCfg, TableCfg, add_object, add_table
 from contact_explicit.utils.config import ConfigError
 
@@ -190,6 +190,7 @@ def build_scene(cfg: SceneCfg) -> Scene:
         raise ConfigError(f"robot '{robot.name}': MJCF '{robot.mjcf_path}' failed to load: {err}") from None
 
     _apply_actuator_gains(spec, robot)
+    spec.option.integrator = INTEGRATORS[robot.integrator]
 
     if cfg.terrain.type != "plane":
         raise ConfigError(f"scene.terrain.type: unknown terrain '{cfg.terrain.type}'; valid: plane")

@@ -18,6 +18,7 @@ import warp as wp
 wp.config.log_level = wp.LOG_WARNING
 import mujoco_warp as mjw  # noqa: E402  (warp's log level must be set first)
 
+from contact_explicit.robots.robot_cfg import INTEGRATORS  # noqa: E402
 from contact_explicit.utils.config import ConfigError  # noqa: E402
 
 
@@ -33,6 +34,9 @@ class SimCfg:
     """Constraint solver iterations."""
     ls_iterations: int = 20
     """Solver line-search iterations."""
+    integrator: str | None = None
+    """euler (implicit in joint damping only) or implicitfast (also in the actuators' velocity
+    gains, so a PD's kd is stable at any value); None: the robot config's."""
     cone: str = "pyramidal"
     """Friction cone: pyramidal or elliptic."""
     impratio: float = 1.0
@@ -87,6 +91,8 @@ class Simulation:
             raise ConfigError(f"sim.decimation must be >= 1, got {cfg.decimation}")
         if cfg.cone not in ("pyramidal", "elliptic"):
             raise ConfigError(f"sim.cone: unknown cone '{cfg.cone}'; valid: pyramidal, elliptic")
+        if cfg.integrator is not None and cfg.integrator not in INTEGRATORS:
+            raise ConfigError(f"sim.integrator: unknown integrator '{cfg.integrator}'; valid: {', '.join(INTEGRATORS)}")
         self.cfg = cfg
         self.num_envs = num_envs
         self.device = resolve_device(device)
@@ -97,6 +103,8 @@ class Simulation:
         if cfg.impratio <= 0:
             raise ConfigError(f"sim.impratio must be > 0, got {cfg.impratio}")
         mjm.opt.impratio = cfg.impratio
+        if cfg.integrator is not None:  # else the scene's, from the robot config
+            mjm.opt.integrator = INTEGRATORS[cfg.integrator]
         mjm.opt.cone = mujoco.mjtCone.mjCONE_PYRAMIDAL if cfg.cone == "pyramidal" else mujoco.mjtCone.mjCONE_ELLIPTIC
         auto_ncon, auto_njmax = _default_sizes(mjm)
         self.nconmax = cfg.nconmax or auto_ncon
