@@ -447,6 +447,38 @@ def test_site_ik_reaches_a_position_and_an_orientation():
     assert err < 0.005 and 2 * np.arccos(min(1.0, abs(float(now @ turned)))) < 0.02
 
 
+def test_site_ik_can_hold_the_turn_about_one_axis_only():
+    # rot_axes=[y]: the hand turns as asked about world y only. The target also asks 0.3 rad
+    # about x; with all three axes the IK follows that too, with y alone it leaves it.
+    hands = ScriptedHands("Humanoid-Bimanual")
+    mjm, site, chain = hands.mjm, hands.env.robot.ee_site_ids[0], arm_chains(hands.env)[0]
+    about_x, about_y, turn, turned = np.zeros(4), np.zeros(4), np.zeros(4), np.zeros(4)
+    mujoco.mju_axisAngle2Quat(about_x, np.array([1.0, 0.0, 0.0]), 0.3)
+    mujoco.mju_axisAngle2Quat(about_y, np.array([0.0, 1.0, 0.0]), 0.3)
+    mujoco.mju_mulQuat(turn, about_x, about_y)
+    mujoco.mju_mulQuat(turned, turn, hands.start_quats[0])
+
+    def left_to_turn(rot_axes):
+        """World rotation vector from the solved hand frame to the target frame, and the IK's error."""
+        data = mujoco.MjData(mjm)
+        data.qpos[:] = hands.data.qpos
+        mujoco.mj_kinematics(mjm, data)
+        target = data.site_xpos[site] + np.array([0.0, 0.0, 0.08])
+        err = site_ik(mjm, data, site, chain, target, target_quat=turned, rot_axes=rot_axes)
+        now, now_inv, rest, rotvec = np.zeros(4), np.zeros(4), np.zeros(4), np.zeros(3)
+        mujoco.mju_mat2Quat(now, data.site_xmat[site])
+        mujoco.mju_negQuat(now_inv, now)
+        mujoco.mju_mulQuat(rest, turned, now_inv)
+        mujoco.mju_quat2Vel(rotvec, rest, 1.0)
+        return rotvec, err
+
+    y_only, err = left_to_turn(np.array([[0.0, 1.0, 0.0]]))
+    assert err < 0.005 and abs(y_only[1]) < 0.02, y_only
+    all_axes, err = left_to_turn(None)
+    assert err < 0.005 and np.abs(all_axes).max() < 0.02, all_axes
+    assert abs(y_only[0]) > 0.1, y_only
+
+
 def test_scripted_twist_turns_the_box_on_the_table():
     # Reorient is physically possible from the command's own contact points (both 6.5 cm towards
     # the robot): press the side faces there, slide the left hand 12 cm towards the robot and the
