@@ -4,7 +4,7 @@ pose error to a target straight above it, and the task's pose reward per step ag
 at rest. It shows what a first, clumsy lift is worth to the policy.
 
     python benchmarks/scripted_lift.py                    # target 15 cm up, rest orientation
-    python benchmarks/scripted_lift.py --lift 0.10 --squeeze 0.02
+    python benchmarks/scripted_lift.py --lift 0.10 --squeeze 0.02 --wrists grip_axis
     python benchmarks/scripted_lift.py --survey           # grip heights x squeezes x wrist modes
 
 ``ScriptedHands`` and ``arm_chains`` also serve the tests (tests/test_bimanual.py) and the reach
@@ -126,7 +126,7 @@ def lift_trial(grip: float, wrists: str, squeeze: float = 0.04, lift: float = 0.
 
 
 def survey() -> None:
-    """``lift_trial`` over grip heights, squeezes, lifts and both wrist modes, one line each."""
+    """``lift_trial`` over grip heights, squeezes, lifts and the three wrist modes (WRIST_MODES), one line each."""
     print(f"{'grip (m)':>8s} {'squeeze':>7s} {'lift to':>7s} {'wrists':>6s} {'lift (m)':>8s} {'tilt (rad)':>10s}  hand sensors")
     for grip in (0.0, 0.04):
         for squeeze in (0.02, 0.03, 0.04):
