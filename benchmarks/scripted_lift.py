@@ -82,8 +82,8 @@ class ScriptedHands:
 
     def move(self, hand_offsets: list[list[float]], steps: int, each_step=None, wrists: str = "free") -> None:
         """Hold each hand's target (offset from the object's rest centre, world frame) for
-        ``steps`` env steps, calling ``each_step()`` after every step; with ``keep_orientation``
-        the IK also keeps each hand turned as at the default pose."""
+        ``steps`` env steps, calling ``each_step()`` after every step; ``wrists`` (WRIST_MODES)
+        says how the IK turns each hand."""
         mjm, data, arms = self.mjm, self.data, self.arms
         if wrists not in WRIST_MODES:
             raise ValueError(f"wrists='{wrists}'; valid: {', '.join(WRIST_MODES)}")
@@ -127,7 +127,7 @@ def lift_trial(grip: float, wrists: str, squeeze: float = 0.04, lift: float = 0.
 
 def survey() -> None:
     """``lift_trial`` over grip heights, squeezes, lifts and the three wrist modes (WRIST_MODES), one line each."""
-    print(f"{'grip (m)':>8s} {'squeeze':>7s} {'lift to':>7s} {'wrists':>6s} {'lift (m)':>8s} {'tilt (rad)':>10s}  hand sensors")
+    print(f"{'grip (m)':>8s} {'squeeze':>7s} {'lift to':>7s} {'wrists':>9s} {'lift (m)':>8s} {'tilt (rad)':>10s}  hand sensors")
     for grip in (0.0, 0.04):
         for squeeze in (0.02, 0.03, 0.04):
             for lift in (0.10, 0.12):
