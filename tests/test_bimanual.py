@@ -511,6 +511,24 @@ def test_reach_survey_reports_shares_and_rejects_unknown_terms(capsys):
     assert "has no action term 'legs'; it has: arms" in capsys.readouterr().err
 
 
+def test_reorient_hold_log_records_only_holds_seen_from_start_to_end():
+    from reorient_turns import HoldLog, wrap
+
+    assert torch.allclose(wrap(torch.tensor([3.5, -3.5, 0.2])), torch.tensor([3.5 - 2 * math.pi, 2 * math.pi - 3.5, 0.2]))
+    log = HoldLog(num_envs=3, num_ee=2, device="cpu")
+    dist = torch.tensor([[0.01, 0.02], [0.03, 0.04], [0.05, 0.06]])
+    # Env 0 and 1 begin holds at offsets 0.1 / -0.5 rad, headings 0.0 / 1.0; env 2 never does.
+    log.begin(torch.tensor([True, True, False]), torch.tensor([0.1, -0.5, 0.0]), torch.tensor([0.0, 1.0, 0.0]), dist)
+    log.steps += 25
+    # Env 1 is reset (its hold is dropped); env 0's and env 2's commands end, env 0's turn made.
+    log.open &= ~torch.tensor([False, True, False])
+    log.end(torch.tensor([True, True, True]), torch.tensor([True, True, True]), torch.tensor([0.7, 2.0, 5.0]), dt=0.02)
+    rows = log.table()
+    assert rows.shape == (1, 6)
+    assert torch.allclose(rows[0], torch.tensor([0.1, 1.0, 0.7, 0.5, 0.01, 0.02]))
+    assert not log.open.any()
+
+
 def test_scripted_lift_report(capsys):
     import scripted_lift
 

@@ -1,0 +1,140 @@
+"""Which reorient turns a policy makes and which it misses, by where the hands hold the object.
+
+With the regrasp (``BimanualObjectCommand.Params.reorient_regrasp``) each hold command starts with
+the object's faces turned ``offset = heading - grasp_yaw`` from the hands' nominal sides and asks
+for one ``reorient_angle`` more: a 45 degree turn of a box (yaw symmetry 90 degrees) sweeps the
+faces over [offset, offset + 45 deg] with offset in [-67.5, 22.5] deg. This rolls the policy out
+and, for every hold command that ends in the rollout (not cut by a reset), records its start
+offset, whether the turn was made (the command's pose goal), the object's turn during it, and each
+hand's distance to its contact goal when the hold began; then tables them by start offset.
+
+    python benchmarks/reorient_turns.py --checkpoint checkpoints/Humanoid-Bimanual-Reorient.pt --device cpu
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from pathlib import Path
+
+import torch
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+
+def wrap(angle: torch.Tensor) -> torch.Tensor:
+    """Angles (any shape) wrapped into [-pi, pi)."""
+    return torch.remainder(angle + math.pi, 2 * math.pi) - math.pi
+
+
+class HoldLog:
+    """Reorient hold commands of a batch of envs: opened when a hold begins, closed when it ends."""
+
+    def __init__(self, num_envs: int, num_ee: int, device):
+        self.open = torch.zeros(num_envs, dtype=torch.bool, device=device)
+        """Whether each env is inside a hold that began in the rollout, (num_envs,)."""
+        self.offset = torch.zeros(num_envs, device=device)
+        """Face offset at the hold's start (rad), (num_envs,)."""
+        self.heading = torch.zeros(num_envs, device=device)
+        """Object heading at the hold's start (rad), (num_envs,)."""
+        self.hand_dist = torch.zeros(num_envs, num_ee, device=device)
+        """Each hand's distance to its contact goal at the hold's start (m), (num_envs, num_ee)."""
+        self.rows: list[torch.Tensor] = []
+        """Closed holds, each (k, 4 + num_ee): offset, made (0/1), turn (rad), duration (s), hand distances."""
+        self.steps = torch.zeros(num_envs, device=device)
+
+    def begin(self, mask: torch.Tensor, offset, heading, hand_dist) -> None:
+        self.open |= mask
+        self.offset = torch.where(mask, offset, self.offset)
+        self.heading = torch.where(mask, heading, self.heading)
+        self.hand_dist = torch.where(mask[:, None], hand_dist, self.hand_dist)
+        self.steps = torch.where(mask, torch.zeros_like(self.steps), self.steps)
+
+    def end(self, mask: torch.Tensor, made: torch.Tensor, heading: torch.Tensor, dt: float) -> None:
+        closed = mask & self.open
+        turn = wrap(heading - self.heading)
+        row = torch.cat([torch.stack([self.offset, made.float(), turn, self.steps * dt], dim=1), self.hand_dist], dim=1)
+        self.rows.append(row[closed])
+        self.open &= ~mask
+
+    def table(self) -> torch.Tensor:
+        return torch.cat(self.rows) if self.rows else torch.zeros(0, 4 + self.hand_dist.shape[1])
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--task", default="Humanoid-Bimanual-Reorient")
+    p.add_argument("--checkpoint", required=True)
+    p.add_argument("--num_envs", type=int, default=64)
+    p.add_argument("--steps", type=int, default=1000)
+    p.add_argument("--bins", type=float, nargs="+", default=[-67.5, -45.0, -22.5, 0.0, 22.5],
+                   help="edges of the start-offset bins (degrees)")
+    p.add_argument("--device", default="auto")
+    p.add_argument("overrides", nargs="*", help="config overrides key.path=value")
+    args = p.parse_args(argv)
+
+    from contact_explicit.mdp.commands import BimanualObjectCommand
+    from contact_explicit.rl.runner import load_policy, make_env
+    from contact_explicit.tasks import load_task
+    from contact_explicit.utils.config import ConfigError
+
+    try:
+        task = load_task(args.task, [*args.overrides, f"env.num_envs={args.num_envs}",
+                                     "env.observations.policy.enable_corruption=false",
+                                     "env.commands.object_pose.params.tasks=[reorient]"])
+        task.env.curriculum = {}
+        env = make_env(task, device=args.device, verbose=False)
+        _, policy = load_policy(env, task, args.checkpoint)
+    except ConfigError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    cmds = [t for t in env.command_manager.terms.values() if isinstance(t, BimanualObjectCommand)]
+    if not cmds:
+        p.error(f"task '{task.name}' has no BimanualObjectCommand")
+    cmd, robot = cmds[0], env.robot
+    log = HoldLog(env.num_envs, robot.num_ee, env.device)
+    obs = env.reset()
+    policy.reset()
+    with torch.inference_mode():
+        for _ in range(args.steps):
+            holding, row = cmd.indicator.all(dim=1), cmd.row.clone()
+            obs, _, dones, _ = env.step(policy(obs))
+            policy.reset(dones)
+            log.steps += 1
+            reset = dones.bool()
+            advanced = (cmd.row != row) & ~reset
+            heading = cmd.heading
+            # A hold that ended in this step: made when the command's goal was reached in it.
+            log.end(advanced & holding, cmd.goal_reached > 0, heading, env.step_dt)
+            log.open &= ~reset
+            starts = advanced & ~holding & cmd.indicator.all(dim=1)
+            dist = (robot.ee_pos_w - cmd.location).norm(dim=-1)
+            log.begin(starts, wrap(heading - cmd.grasp_yaw), heading, dist)
+    rows = log.table().cpu()
+    if rows.shape[0] == 0:
+        print("no hold command ended in the rollout: run more --steps")
+        return 1
+    deg = torch.rad2deg(rows[:, 0])
+    print(f"{task.name}, {args.checkpoint}: {rows.shape[0]} hold commands ended in {args.num_envs} envs x "
+          f"{args.steps} steps; reorient_angle {math.degrees(cmd.params.reorient_angle):.1f} deg, "
+          f"rot_threshold {cmd.params.rot_threshold:.2f} rad")
+    names = [f"hand {e} dist at start (m)" for e in range(robot.num_ee)]
+    print(f"{'start offset (deg)':>20s} {'holds':>6s} {'made':>6s} {'turn (deg)':>11s} {'hold (s)':>9s} " +
+          " ".join(f"{n:>24s}" for n in names))
+    edges = args.bins
+    for lo, hi in zip(edges[:-1], edges[1:]):
+        sel = (deg >= lo) & (deg < hi)
+        if not sel.any():
+            continue
+        r = rows[sel]
+        print(f"{f'[{lo:g}, {hi:g})':>20s} {int(sel.sum()):6d} {float(r[:, 1].mean()):6.0%} "
+              f"{math.degrees(float(r[:, 2].mean())):11.1f} {float(r[:, 3].mean()):9.2f} " +
+              " ".join(f"{float(r[:, 4 + e].mean()):24.3f}" for e in range(robot.num_ee)))
+    print(f"{'all':>20s} {rows.shape[0]:6d} {float(rows[:, 1].mean()):6.0%} {math.degrees(float(rows[:, 2].mean())):11.1f} "
+          f"{float(rows[:, 3].mean()):9.2f} " + " ".join(f"{float(rows[:, 4 + e].mean()):24.3f}" for e in range(robot.num_ee)))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
