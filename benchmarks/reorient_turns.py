@@ -7,8 +7,12 @@ faces over [offset, offset + 45 deg] with offset in [-67.5, 22.5] deg. This roll
 and, for every hold command that ends in the rollout (not cut by a reset), records its start
 offset, whether the turn was made (the command's pose goal), the object's turn during it, and each
 hand's distance to its contact goal when the hold began; then tables them by start offset.
+``--reach`` instead tables, without a policy, how far each hand's site stays from its reorient
+contact point (IK from the default pose, plain MuJoCo, collisions ignored) with the box's faces
+turned by each offset from -90 to 90 degrees on the table.
 
     python benchmarks/reorient_turns.py --checkpoint checkpoints/Humanoid-Bimanual-Reorient.pt --device cpu
+    python benchmarks/reorient_turns.py --reach [env.commands.object_pose.params.reorient_contacts=...]
 """
 
 from __future__ import annotations
@@ -62,17 +66,63 @@ class HoldLog:
         return torch.cat(self.rows) if self.rows else torch.zeros(0, 4 + self.hand_dist.shape[1])
 
 
+def reach_errors(hands, degrees) -> "np.ndarray":
+    """Distance (m) left by IK between each hand's site and its reorient contact point with the box
+    turned by each face offset in ``degrees`` about its rest position (the points turn with the
+    box), from the settled default pose of ``hands`` (a ``scripted_lift.ScriptedHands``):
+    (len(degrees), num_ee)."""
+    import mujoco
+    import numpy as np
+
+    from contact_explicit.sim.kinematics import site_ik
+    from scripted_lift import arm_chains
+
+    robot = hands.env.robot
+    local = hands.env.command_manager.get("object_pose").local_contacts[1].double().numpy()   # reorient points
+    out = np.zeros((len(degrees), robot.num_ee))
+    for i, deg in enumerate(degrees):
+        c, s = math.cos(math.radians(deg)), math.sin(math.radians(deg))
+        for e, (site, chain) in enumerate(zip(robot.ee_site_ids, arm_chains(hands.env))):
+            x, y, z = local[e]
+            data = mujoco.MjData(hands.mjm)
+            data.qpos[:] = hands.data.qpos
+            out[i, e] = site_ik(hands.mjm, data, site, chain, hands.rest + np.array([c * x - s * y, s * x + c * y, z]))
+    return out
+
+
+def reach_table(task: str, overrides: list[str], degrees=range(-90, 91, 15)) -> int:
+    """Print :func:`reach_errors` (cm) for the task's reorient points."""
+    import numpy as np
+
+    from scripted_lift import ScriptedHands
+
+    hands = ScriptedHands(task, overrides=tuple(overrides))
+    robot = hands.env.robot
+    local = hands.env.command_manager.get("object_pose").local_contacts[1].double().numpy()
+    print(f"{task}: distance left by IK between each hand's site and its reorient contact point, box turned "
+          f"on the table (collisions ignored); points in the object frame: {np.round(local, 3).tolist()}")
+    print(f"{'face offset (deg)':>18s} " + " ".join(f"{n + ' (cm)':>10s}" for n in robot.ee_names))
+    for deg, errs in zip(degrees, reach_errors(hands, list(degrees))):
+        print(f"{deg:18d} " + " ".join(f"{100 * err:10.1f}" for err in errs))
+    return 0
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--task", default="Humanoid-Bimanual-Reorient")
-    p.add_argument("--checkpoint", required=True)
+    p.add_argument("--checkpoint", help="the policy to roll out (not needed with --reach)")
+    p.add_argument("--reach", action="store_true", help="IK reach of the reorient points by face offset, no policy")
     p.add_argument("--num_envs", type=int, default=64)
     p.add_argument("--steps", type=int, default=1000)
     p.add_argument("--bins", type=float, nargs="+", default=[-67.5, -45.0, -22.5, 0.0, 22.5],
-                   help="edges of the start-offset bins (degrees)")
+                   help="edges of the start-offset bins (degrees); config overrides go before this option")
     p.add_argument("--device", default="auto")
     p.add_argument("overrides", nargs="*", help="config overrides key.path=value")
     args = p.parse_args(argv)
+    if args.reach:
+        return reach_table(args.task, args.overrides)
+    if args.checkpoint is None:
+        p.error("--checkpoint is required (or --reach)")
 
     from contact_explicit.mdp.commands import BimanualObjectCommand
     from contact_explicit.rl.runner import load_policy, make_env
@@ -119,9 +169,10 @@ def main(argv=None) -> int:
     print(f"{task.name}, {args.checkpoint}: {rows.shape[0]} hold commands ended in {args.num_envs} envs x "
           f"{args.steps} steps; reorient_angle {math.degrees(cmd.params.reorient_angle):.1f} deg, "
           f"rot_threshold {cmd.params.rot_threshold:.2f} rad")
-    names = [f"hand {e} dist at start (m)" for e in range(robot.num_ee)]
+    names = [f"{n} to its goal at start (m)" for n in robot.ee_names]
+    w = max(len(n) for n in names)
     print(f"{'start offset (deg)':>20s} {'holds':>6s} {'made':>6s} {'turn (deg)':>11s} {'hold (s)':>9s} " +
-          " ".join(f"{n:>24s}" for n in names))
+          " ".join(f"{n:>{w}s}" for n in names))
     edges = args.bins
     for lo, hi in zip(edges[:-1], edges[1:]):
         sel = (deg >= lo) & (deg < hi)
@@ -130,9 +181,9 @@ def main(argv=None) -> int:
         r = rows[sel]
         print(f"{f'[{lo:g}, {hi:g})':>20s} {int(sel.sum()):6d} {float(r[:, 1].mean()):6.0%} "
               f"{math.degrees(float(r[:, 2].mean())):11.1f} {float(r[:, 3].mean()):9.2f} " +
-              " ".join(f"{float(r[:, 4 + e].mean()):24.3f}" for e in range(robot.num_ee)))
+              " ".join(f"{float(r[:, 4 + e].mean()):{w}.3f}" for e in range(robot.num_ee)))
     print(f"{'all':>20s} {rows.shape[0]:6d} {float(rows[:, 1].mean()):6.0%} {math.degrees(float(rows[:, 2].mean())):11.1f} "
-          f"{float(rows[:, 3].mean()):9.2f} " + " ".join(f"{float(rows[:, 4 + e].mean()):24.3f}" for e in range(robot.num_ee)))
+          f"{float(rows[:, 3].mean()):9.2f} " + " ".join(f"{float(rows[:, 4 + e].mean()):{w}.3f}" for e in range(robot.num_ee)))
     return 0
 
 

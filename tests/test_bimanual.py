@@ -68,17 +68,12 @@ def test_the_arms_reach_the_reorient_points_over_a_whole_turn():
     # With the regrasp a hold turns the box's faces from 0 to 45 degrees or from -45 to 0 against
     # the nominal (hand) sides: both hands must reach their points over that whole range. (From the
     # faces' centres, or 5 cm off-centre the other way, the forward hand falls 4-12 cm short at 45.)
-    hands = ScriptedHands("Humanoid-Bimanual-Reorient")
-    cmd = hands.env.command_manager.get("object_pose")
-    local = cmd.local_contacts[1].double().numpy()
-    for rel in np.radians(np.arange(-45.0, 46.0, 15.0)):
-        c, s = math.cos(rel), math.sin(rel)
-        for e, (site, chain) in enumerate(zip(hands.env.robot.ee_site_ids, arm_chains(hands.env))):
-            x, y, z = local[e]
-            data = mujoco.MjData(hands.mjm)
-            data.qpos[:] = hands.data.qpos
-            err = site_ik(hands.mjm, data, site, chain, hands.rest + np.array([c * x - s * y, s * x + c * y, z]))
-            assert err < 0.002, (math.degrees(rel), e, err)
+    # Beyond it the forward hand falls short: at 75 degrees by about 4 cm.
+    from reorient_turns import reach_errors
+
+    err = reach_errors(ScriptedHands("Humanoid-Bimanual-Reorient"), [-75, -45, -30, -15, 0, 15, 30, 45, 75])
+    assert err[1:-1].max() < 0.002, err
+    assert err[0, 0] > 0.02 and err[-1, 1] > 0.02 and err[0, 1] < 0.002 and err[-1, 0] < 0.002, err
 
 
 def test_bad_objects_are_rejected():
