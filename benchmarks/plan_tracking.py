@@ -59,16 +59,12 @@ def main(argv=None) -> int:
     args = p.parse_args(argv)
 
     from contact_explicit.mdp.commands import ContactGoalCommand
-    from contact_explicit.rl.runner import load_policy, make_env
-    from contact_explicit.tasks import load_task
+    from contact_explicit.rl.runner import load_for_rollout
     from contact_explicit.utils.config import ConfigError
     from contact_explicit.utils.math import yaw_from_quat
 
     try:
-        task = load_task(args.task, [*args.overrides, f"env.num_envs={args.num_envs}",
-                                     "env.observations.policy.enable_corruption=false"])
-        env = make_env(task, device=args.device, verbose=False)
-        _, policy = load_policy(env, task, args.checkpoint)
+        task, env, policy = load_for_rollout(args.task, args.overrides, args.checkpoint, args.num_envs, args.device)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2

@@ -125,17 +125,12 @@ def main(argv=None) -> int:
         p.error("--checkpoint is required (or --reach)")
 
     from contact_explicit.mdp.commands import BimanualObjectCommand
-    from contact_explicit.rl.runner import load_policy, make_env
-    from contact_explicit.tasks import load_task
+    from contact_explicit.rl.runner import load_for_rollout
     from contact_explicit.utils.config import ConfigError
 
     try:
-        task = load_task(args.task, [*args.overrides, f"env.num_envs={args.num_envs}",
-                                     "env.observations.policy.enable_corruption=false",
-                                     "env.commands.object_pose.params.tasks=[reorient]"])
-        task.env.curriculum = {}
-        env = make_env(task, device=args.device, verbose=False)
-        _, policy = load_policy(env, task, args.checkpoint)
+        task, env, policy = load_for_rollout(args.task, [*args.overrides, "env.commands.object_pose.params.tasks=[reorient]"],
+                                             args.checkpoint, args.num_envs, args.device, curricula=False)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2

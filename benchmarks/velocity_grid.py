@@ -37,8 +37,7 @@ def main(argv=None) -> int:
     args = p.parse_args(argv)
 
     from contact_explicit.mdp.commands import ContactGoalCommand, UniformVelocityCommand
-    from contact_explicit.rl.runner import load_policy, make_env
-    from contact_explicit.tasks import load_task
+    from contact_explicit.rl.runner import load_for_rollout
     from contact_explicit.utils.config import ConfigError
     from contact_explicit.utils.math import quat_apply_inverse, yaw_quat
 
@@ -46,10 +45,8 @@ def main(argv=None) -> int:
     n = len(cells) * args.envs_per_cell
     try:
         # No resets by time inside the run, no pushes, clean observations: a controlled test.
-        task = load_task(args.task, [f"env.num_envs={n}", f"env.episode_length_s={(args.steps + 10) * 0.02 * 2}",
-                                     "env.events.push=null", "env.observations.policy.enable_corruption=false"])
-        env = make_env(task, device=args.device, verbose=False)
-        _, policy = load_policy(env, task, args.checkpoint)
+        task, env, policy = load_for_rollout(args.task, [f"env.episode_length_s={(args.steps + 10) * 0.02 * 2}",
+                                                         "env.events.push=null"], args.checkpoint, n, args.device)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2

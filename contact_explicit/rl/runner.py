@@ -239,6 +239,23 @@ def load_policy(env, task, checkpoint: str | os.PathLike | None, trained_for: st
     return runner, runner.get_inference_policy(device=env.device)
 
 
+def load_for_rollout(task_name: str, overrides, checkpoint, num_envs: int, device: str = "auto",
+                     curricula: bool = True):
+    """The task with ``overrides``, ``num_envs`` envs and noise-free policy observations (its
+    curricula removed unless ``curricula``), its env and ``checkpoint``'s deterministic policy, as
+    ``(task, env, policy)``: the setup of a script that rolls a trained policy out. A bad task,
+    override or checkpoint raises :class:`ConfigError`."""
+    from contact_explicit.tasks import load_task
+
+    task = load_task(task_name, [*overrides, f"env.num_envs={num_envs}",
+                                 "env.observations.policy.enable_corruption=false"])
+    if not curricula:
+        task.env.curriculum = {}
+    env = make_env(task, device=device, verbose=False)
+    _, policy = load_policy(env, task, checkpoint)
+    return task, env, policy
+
+
 def make_env(task, device: str = "auto", verbose: bool = True):
     """Build the task's environment class from its config."""
     env_cls = resolve_callable(task.env_class, "task.env_class")
