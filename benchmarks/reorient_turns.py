@@ -47,8 +47,11 @@ class HoldLog:
         self.rows: list[torch.Tensor] = []
         """Closed holds, each (k, 4 + num_ee): offset, made (0/1), turn (rad), duration (s), hand distances."""
         self.steps = torch.zeros(num_envs, device=device)
+        """Env steps since each env's hold began, (num_envs,)."""
 
     def begin(self, mask: torch.Tensor, offset, heading, hand_dist) -> None:
+        """Holds begin where ``mask`` (num_envs,) is set, at face ``offset`` and object ``heading``
+        (num_envs,), with the hands ``hand_dist`` (num_envs, num_ee) from their goals."""
         self.open |= mask
         self.offset = torch.where(mask, offset, self.offset)
         self.heading = torch.where(mask, heading, self.heading)
@@ -56,10 +59,16 @@ class HoldLog:
         self.steps = torch.where(mask, torch.zeros_like(self.steps), self.steps)
 
     def end(self, mask: torch.Tensor, made: torch.Tensor, heading: torch.Tensor, dt: float) -> None:
+        """Hold commands end where ``mask`` is set, ``made`` or not, the object at ``heading``
+        (num_envs,); those seen from their start become rows."""
         closed = mask & self.open
         turn = wrap(heading - self.heading)
         row = torch.cat([torch.stack([self.offset, made.float(), turn, self.steps * dt], dim=1), self.hand_dist], dim=1)
         self.rows.append(row[closed])
+        self.open &= ~mask
+
+    def drop(self, mask: torch.Tensor) -> None:
+        """Forget the holds of envs reset in this step (their ends are not seen)."""
         self.open &= ~mask
 
     def table(self) -> torch.Tensor:
@@ -152,7 +161,7 @@ def main(argv=None) -> int:
             heading = cmd.heading
             # A hold that ended in this step: made when the command's goal was reached in it.
             log.end(advanced & holding, cmd.goal_reached > 0, heading, env.step_dt)
-            log.open &= ~reset
+            log.drop(reset)
             starts = advanced & ~holding & cmd.indicator.all(dim=1)
             dist = (robot.ee_pos_w - cmd.location).norm(dim=-1)
             log.begin(starts, wrap(heading - cmd.grasp_yaw), heading, dist)

@@ -516,7 +516,7 @@ def test_reorient_hold_log_records_only_holds_seen_from_start_to_end():
     log.begin(torch.tensor([True, True, False]), torch.tensor([0.1, -0.5, 0.0]), torch.tensor([0.0, 1.0, 0.0]), dist)
     log.steps += 25
     # Env 1 is reset (its hold is dropped); env 0's and env 2's commands end, env 0's turn made.
-    log.open &= ~torch.tensor([False, True, False])
+    log.drop(torch.tensor([False, True, False]))
     log.end(torch.tensor([True, True, True]), torch.tensor([True, True, True]), torch.tensor([0.7, 2.0, 5.0]), dt=0.02)
     rows = log.table()
     assert rows.shape == (1, 6)
