@@ -134,6 +134,27 @@ def test_velocity_grid_on_the_committed_checkpoint(tmp_path):
     assert all(0.0 <= e < 0.2 for e in cells.values())  # trained policy: well under the 0.5 m/s of standing still
 
 
+def test_a_rollout_from_load_for_rollout_repeats():
+    # Scripts that roll a policy out (plan_tracking, velocity_grid, reorient_turns) get the same
+    # randomised env and the same states on every run: the setup seeds torch with the task's seed.
+    import torch
+
+    from contact_explicit.rl.runner import load_for_rollout
+
+    def rollout():
+        _, env, policy = load_for_rollout("Quadruped-Velocity", [], ROOT / "checkpoints" / "Quadruped-Velocity.pt",
+                                          num_envs=2, device="cpu")
+        obs = env.reset()
+        with torch.inference_mode():
+            for _ in range(5):
+                obs, _, _, _ = env.step(policy(obs))
+        return env.sim.qpos.clone(), env.command_manager.get("base_velocity").command.clone()
+
+    (q1, c1), (q2, c2) = rollout(), rollout()
+    assert torch.equal(c1, c2) and torch.equal(q1, q2)
+    assert not torch.equal(c1[0], c1[1])  # the two envs drew different commands
+
+
 def test_warp_kernels_compile_ahead_of_time_for_the_gpu(tmp_path):
     # One module is enough to check the packing: each compiled module brings its cubin, its PTX
     # and its metadata, under the module's cache folder, as warp's cache lookup expects.
