@@ -65,13 +65,11 @@ def main(argv=None) -> int:
 
     try:
         task, env, policy = load_for_rollout(args.task, args.overrides, args.checkpoint, args.num_envs, args.device)
-    except ConfigError as err:
+        g = env.command_manager.find(ContactGoalCommand)
+    except (ConfigError, LookupError) as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
-    goals = [t for t in env.command_manager.terms.values() if isinstance(t, ContactGoalCommand)]
-    if not goals:
-        p.error(f"task '{task.name}' has no ContactGoalCommand")
-    g, robot = goals[0], env.robot
+    robot = env.robot
     obs = env.reset()
     policy.reset()
     err_sum = err_n = centre_sum = yaw_sum = missing_sum = extra_sum = 0.0

@@ -140,13 +140,11 @@ def main(argv=None) -> int:
     try:
         task, env, policy = load_for_rollout(args.task, [*args.overrides, "env.commands.object_pose.params.tasks=[reorient]"],
                                              args.checkpoint, args.num_envs, args.device, curricula=False)
-    except ConfigError as err:
+        cmd = env.command_manager.find(BimanualObjectCommand)
+    except (ConfigError, LookupError) as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
-    cmds = [t for t in env.command_manager.terms.values() if isinstance(t, BimanualObjectCommand)]
-    if not cmds:
-        p.error(f"task '{task.name}' has no BimanualObjectCommand")
-    cmd, robot = cmds[0], env.robot
+    robot = env.robot
     log = HoldLog(env.num_envs, robot.num_ee, env.device)
     obs = env.reset()
     policy.reset()

@@ -157,6 +157,18 @@ def test_command_resamples_when_its_timer_expires():
         CommandManager({"c": CommandTermCfg(func=CountingCommand, params={"strt": 1.0})}, env)
 
 
+def test_command_find_returns_the_first_term_of_a_class_or_names_what_there_is():
+    class OtherCommand(CountingCommand):
+        pass
+
+    cm = CommandManager({"a": CommandTermCfg(func=CountingCommand), "b": CommandTermCfg(func=OtherCommand)}, fake_env(2))
+    assert cm.find(OtherCommand) is cm.get("b")
+    assert cm.find(CountingCommand) is cm.get("a")
+    only = CommandManager({"a": CommandTermCfg(func=CountingCommand)}, fake_env(2))
+    with pytest.raises(LookupError, match=r"no command term is a OtherCommand; the task's commands: a \(CountingCommand\)"):
+        only.find(OtherCommand)
+
+
 def test_manager_table_lists_terms():
     rm = RewardManager({"a": RewardTermCfg(func=reward_a, weight=2.0)}, fake_env())
     text = str(rm)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, TypeVar
 
 import torch
 
@@ -12,6 +12,8 @@ from contact_explicit.utils.batched import masked_assign_, sample_uniform
 
 if TYPE_CHECKING:
     from contact_explicit.envs.manager_based_rl_env import ManagerBasedRlEnv
+
+T = TypeVar("T", bound="CommandTerm")
 
 
 class CommandTerm(ManagerTerm):
@@ -100,6 +102,16 @@ class CommandManager(ManagerBase):
         if kind is not None and not isinstance(term, kind):
             raise TypeError(f"command '{name}' is a {type(term).__name__}, not a {kind.__name__}")
         return term
+
+    def find(self, kind: type[T]) -> T:
+        """The first command term that is a ``kind``, for tools that work with any task using one.
+
+        Raises LookupError naming the task's terms and their classes when none is."""
+        for term in self.terms.values():
+            if isinstance(term, kind):
+                return term
+        have = ", ".join(f"{n} ({type(t).__name__})" for n, t in self.terms.items()) or "(none)"
+        raise LookupError(f"no command term is a {kind.__name__}; the task's commands: {have}")
 
     def compute(self, dt: float) -> None:
         for term in self.terms.values():
