@@ -101,7 +101,7 @@ agent:
     learning_rate: 1.0e-3
     schedule: adaptive
     desired_kl: 0.01
-    num_learning_epochs: 5
+    num_learning_epochs: 3   # 447 k steps/s on an H100 against 342 k with 5; meets the tracking targets (docs/results.md)
     num_mini_batches: 4
     clip_param: 0.2
     gamma: 0.99
