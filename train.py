@@ -133,8 +133,10 @@ def train(task, args) -> int:
         if log_dir is None:
             return 130
         path = log_dir / f"model_{runner.current_learning_iteration}.pt"
-        if not path.exists():
-            runner.save(str(path))
+        with _signals_ignored():
+            # A second signal (Ctrl-C pressed twice, or one from a wrapper too) must not cut the save short.
+            if not path.exists():
+                runner.save(str(path))
         runner.logger.stop_logging_writer()
         print(f"interrupted: saved {path}")
         return 130
@@ -142,6 +144,17 @@ def train(task, args) -> int:
     if overflow:
         print(f"warning: {overflow}", file=sys.stderr)
     return 0
+
+
+@contextlib.contextmanager
+def _signals_ignored():
+    """Ignore SIGINT and SIGTERM inside the block (restored after)."""
+    previous = {sig: signal.signal(sig, signal.SIG_IGN) for sig in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
 
 
 @contextlib.contextmanager

@@ -188,6 +188,32 @@ def test_interrupt_saves_the_last_finished_iteration(tmp_path, capsys):
     assert "interrupted: saved" in capsys.readouterr().out
 
 
+def test_a_second_interrupt_during_the_final_save_does_not_cut_it_short(tmp_path, monkeypatch):
+    # Ctrl-C pressed twice, or a wrapper that forwards the signal it got: the save still completes.
+    import os
+
+    from contact_explicit.rl.runner import Runner
+
+    original = Runner.save
+
+    def save_signalled(self, path, infos=None):
+        if not path.endswith("model_0.pt"):  # the save after the interrupt, not rsl-rl's first one
+            os.kill(os.getpid(), signal.SIGINT)
+        original(self, path, infos)
+
+    monkeypatch.setattr(Runner, "save", save_signalled)
+    before = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        rc = train.main(["--task", "Quadruped-Velocity", "--max_iterations", "50", "--log_root", str(tmp_path), *SMALL,
+                         "agent.save_interval=100",
+                         f"env.rewards.sig={{func: 'tests.test_train:signal_on_step', weight: 1.0, params: {{signum: {int(signal.SIGINT)}}}}}"])
+    finally:
+        signal.signal(signal.SIGINT, before)
+    assert rc == 130
+    (run,) = (tmp_path / "Quadruped-Velocity").iterdir()
+    assert torch.load(run / "model_1.pt", weights_only=False)["iter"] == 1
+
+
 def signal_on_step(env, signum: int, n: int = 10):
     """A reward term that sends this process signal ``signum`` at env step n (a count kept by the
     env, not by this module: pytest may import this file twice, under two names)."""
