@@ -147,17 +147,21 @@ def train(task, args) -> int:
 
 
 @contextlib.contextmanager
-def _signals_ignored():
-    """Ignore SIGINT and SIGTERM inside the block (restored after)."""
-    previous = {sig: signal.signal(sig, signal.SIG_IGN) for sig in (signal.SIGINT, signal.SIGTERM)}
+def _stop_signals(handler):
+    """Handle SIGINT and SIGTERM with ``handler`` inside the block (the previous handlers restored after)."""
+    previous = {sig: signal.signal(sig, handler) for sig in (signal.SIGINT, signal.SIGTERM)}
     try:
         yield
     finally:
-        for sig, handler in previous.items():
-            signal.signal(sig, handler)
+        for sig, old in previous.items():
+            signal.signal(sig, old)
 
 
-@contextlib.contextmanager
+def _signals_ignored():
+    """Ignore SIGINT and SIGTERM inside the block."""
+    return _stop_signals(signal.SIG_IGN)
+
+
 def _signals_interrupt():
     """Make SIGINT and SIGTERM raise KeyboardInterrupt while training, so that both end the run
     with a checkpoint: a shell starts background jobs (`python train.py ... &`) with SIGINT
@@ -165,12 +169,7 @@ def _signals_interrupt():
     def interrupt(signum, frame):
         raise KeyboardInterrupt(signal.Signals(signum).name)
 
-    previous = {sig: signal.signal(sig, interrupt) for sig in (signal.SIGINT, signal.SIGTERM)}
-    try:
-        yield
-    finally:
-        for sig, handler in previous.items():
-            signal.signal(sig, handler)
+    return _stop_signals(interrupt)
 
 
 if __name__ == "__main__":

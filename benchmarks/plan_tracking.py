@@ -64,7 +64,7 @@ def main(argv=None) -> int:
     from contact_explicit.utils.math import yaw_from_quat
 
     try:
-        task, env, policy = load_for_rollout(args.task, args.overrides, args.checkpoint, args.num_envs, args.device)
+        _, env, policy = load_for_rollout(args.task, args.overrides, args.checkpoint, args.num_envs, args.device)
         g = env.command_manager.find(ContactGoalCommand)
     except (ConfigError, LookupError) as err:
         print(f"error: {err}", file=sys.stderr)
