@@ -75,6 +75,11 @@ class HoldLog:
         return torch.cat(self.rows) if self.rows else torch.zeros(0, 4 + self.hand_dist.shape[1])
 
 
+def reorient_points(env) -> "np.ndarray":
+    """The hands' reorient contact points in the object frame, (num_ee, 3), float64."""
+    return env.command_manager.get("object_pose").local_contacts[1].double().numpy()
+
+
 def reach_errors(hands, degrees) -> "np.ndarray":
     """Distance (m) left by IK between each hand's site and its reorient contact point with the box
     turned by each face offset in ``degrees`` about its rest position (the points turn with the
@@ -87,7 +92,7 @@ def reach_errors(hands, degrees) -> "np.ndarray":
     from scripted_lift import arm_chains
 
     robot = hands.env.robot
-    local = hands.env.command_manager.get("object_pose").local_contacts[1].double().numpy()   # reorient points
+    local = reorient_points(hands.env)
     out = np.zeros((len(degrees), robot.num_ee))
     for i, deg in enumerate(degrees):
         c, s = math.cos(math.radians(deg)), math.sin(math.radians(deg))
@@ -107,7 +112,7 @@ def reach_table(task: str, overrides: list[str], degrees=range(-90, 91, 15)) -> 
 
     hands = ScriptedHands(task, overrides=tuple(overrides))
     robot = hands.env.robot
-    local = hands.env.command_manager.get("object_pose").local_contacts[1].double().numpy()
+    local = reorient_points(hands.env)
     print(f"{task}: distance left by IK between each hand's site and its reorient contact point, box turned "
           f"on the table (collisions ignored); points in the object frame: {np.round(local, 3).tolist()}")
     print(f"{'face offset (deg)':>18s} " + " ".join(f"{n + ' (cm)':>10s}" for n in robot.ee_names))
