@@ -71,6 +71,28 @@ def test_startup_randomisation_gives_each_world_its_own_friction(velocity_env):
     assert mu.std() > 0.0
 
 
+def test_joint_offset_reset_moves_only_its_joints_and_holds_the_pose(velocity_env):
+    from contact_explicit.mdp.events import reset_joints_by_offset
+
+    env = velocity_env
+    env.reset()
+    robot, term = env.robot, env.action_manager.terms["joint_pos"]
+    before = robot.joint_pos.clone()
+    front = robot.find_joints("F._.*")
+    hind = robot.find_joints("R._.*")
+    mask = torch.tensor([True, True, False, True])
+    reset_joints_by_offset(env, mask, position_range=(0.05, 0.1), joints="F._.*", hold_action="joint_pos")
+    after = robot.joint_pos
+    moved = after[:, front] - robot.default_joint_pos[front]
+    assert ((moved[mask] >= 0.05 - 1e-6) & (moved[mask] <= 0.1 + 1e-6)).all()
+    assert torch.equal(after[~mask], before[~mask]) and torch.equal(after[:, hind], before[:, hind])
+    # The action term's target starts at the new pose (front joints drawn, hind joints as they were).
+    assert torch.allclose(term.target[mask], after[mask][:, term.joint_ids])
+    with pytest.raises(ConfigError, match="unknown hold_action 'arms'.*joint_pos"):
+        reset_joints_by_offset(env, mask, position_range=(0.0, 0.0), hold_action="arms")
+    env.reset()
+
+
 def test_episode_statistics_are_logged_each_window(velocity_env):
     env = velocity_env
     env.episode_length_buf[0] = env.max_episode_length - 1    # one episode ends inside the window

@@ -70,6 +70,33 @@ def reset_joints_by_scale(env: "ManagerBasedRlEnv", env_mask: torch.Tensor,
     robot.write_joint_state(env_mask, pos, vel)
 
 
+def reset_joints_by_offset(env: "ManagerBasedRlEnv", env_mask: torch.Tensor,
+                           position_range: tuple[float, float], velocity_range: tuple[float, float] = (0.0, 0.0),
+                           joints: str = ".*", hold_action: str | None = None) -> None:
+    """Positions of the joints matching ``joints`` = default + U(position_range) (rad), clamped to
+    their limits, velocities U(velocity_range); the other joints keep their reset state.
+
+    ``hold_action`` names a joint-position action term whose target then starts at the new pose of
+    its joints: without it the PD target is still the default pose and the limbs spring back to it
+    in the first steps, so the policy would never meet the drawn posture at rest.
+    """
+    robot = env.robot
+    idx = robot.joint_index(joints)
+    default = robot.default_joint_pos[idx]                       # (num_selected,)
+    limits = robot.joint_limits[idx]                             # (num_selected, 2)
+    shape = (env.num_envs, default.shape[0])
+    pos, vel = robot.joint_pos.clone(), robot.joint_vel.clone()  # views of the sim's state
+    pos[:, idx] = (default + sample_uniform(*position_range, shape, env.device)).clamp(limits[:, 0], limits[:, 1])
+    vel[:, idx] = sample_uniform(*velocity_range, shape, env.device)
+    robot.write_joint_state(env_mask, pos, vel)
+    if hold_action is not None:
+        terms = env.action_manager.terms
+        if hold_action not in terms:
+            raise ConfigError(f"reset_joints_by_offset: unknown hold_action '{hold_action}'; action terms: {', '.join(terms)}")
+        term = terms[hold_action]
+        term.start_at(env_mask, pos[:, robot.joint_index(term.params.joints)])
+
+
 def push_by_setting_velocity(env: "ManagerBasedRlEnv", env_mask: torch.Tensor,
                              velocity_range: dict[str, tuple[float, float]]) -> None:
     """Add a random base velocity (x, y, z, roll, pitch, yaw keys) where the mask is set."""
