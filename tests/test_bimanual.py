@@ -199,6 +199,35 @@ def test_reorient_turns_by_the_angle_per_hold_from_the_objects_heading(bimanual_
     assert torch.allclose(cmd.target_pos, obj.default_pos.expand(4, 3))
 
 
+def test_reorient_plan_starts_from_the_heading_a_reset_event_leaves(bimanual_env):
+    from contact_explicit.mdp.events import reset_object_pose_uniform
+
+    env = bimanual_env
+    env.reset()
+    cmd = env.command_manager.get("object_pose")
+    obj = env.objects["object"]
+    everyone = torch.ones(4, dtype=torch.bool)
+    reset_object_pose_uniform(env, everyone, {"yaw": (0.5, 0.5)})
+    assert torch.allclose(cmd.heading, torch.full((4,), 0.5), atol=1e-5)
+    assert torch.equal(obj.pos_w, obj.default_pos.expand(4, 3))
+    probs = cmd._task_probs.clone()
+    cmd._task_probs.copy_(torch.tensor([0.0, 1.0]))                    # reorient in every env
+    try:
+        cmd.reset(everyone)
+    finally:
+        cmd._task_probs.copy_(probs)
+    # Until the first hold the target is the box as it stands; then one turn from its heading.
+    assert torch.allclose(cmd.rot_error, torch.zeros(4), atol=1e-3)
+    assert torch.allclose(yaw_from_quat(cmd.next_target_quat), torch.full((4,), 0.5 + math.pi / 4), atol=1e-4)
+    # The contact points are turned for that hold: the multiple of 90 degrees nearest 0.5 + 22.5 degrees.
+    assert torch.allclose(cmd.grasp_yaw, torch.full((4,), math.pi / 2))
+    with pytest.raises(ConfigError, match="unknown object 'box'.*object"):
+        reset_object_pose_uniform(env, everyone, {"yaw": (0.0, 0.0)}, object_name="box")
+    with pytest.raises(ConfigError, match="unknown range key 'heading'"):
+        reset_object_pose_uniform(env, everyone, {"heading": (0.0, 0.0)})
+    env.reset()
+
+
 def test_reorient_regrasps_so_each_hand_keeps_to_its_side(bimanual_env):
     env = bimanual_env
     env.reset()

@@ -58,6 +58,20 @@ def reset_root_state_uniform(env: "ManagerBasedRlEnv", env_mask: torch.Tensor,
     robot.write_root_state(env_mask, pos, quat, vel[:, :3], vel[:, 3:])
 
 
+def reset_object_pose_uniform(env: "ManagerBasedRlEnv", env_mask: torch.Tensor,
+                              pose_range: dict[str, tuple[float, float]], object_name: str = "object") -> None:
+    """Scene object at rest at its default pose + uniform offsets: x, y, z in the world frame (m),
+    roll, pitch, yaw about the default orientation's axes (rad). Commands read the object at their
+    reset, which follows the reset events (a reorient plan starts from the drawn heading)."""
+    if object_name not in env.objects:
+        raise ConfigError(f"reset_object_pose_uniform: unknown object '{object_name}'; "
+                          f"scene objects: {', '.join(env.objects) or '(none)'}")
+    obj = env.objects[object_name]
+    pose = _uniform(env, pose_range)
+    quat = quat_mul(obj.default_quat.expand(env.num_envs, 4), quat_from_euler_xyz(pose[:, 3], pose[:, 4], pose[:, 5]))
+    obj.write_state(env_mask, obj.default_pos + pose[:, :3], quat)
+
+
 def reset_joints_by_scale(env: "ManagerBasedRlEnv", env_mask: torch.Tensor,
                           position_range: tuple[float, float] = (1.0, 1.0),
                           velocity_range: tuple[float, float] = (0.0, 0.0)) -> None:

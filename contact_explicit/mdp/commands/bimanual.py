@@ -179,8 +179,6 @@ class BimanualObjectCommand(ContactGoalBase):
         self._rest_quat_inv = quat_conjugate(rest_quat)
         self._rest_quat_2 = rest_quat.expand(2, N, 4)
         self._turns_ahead = p.reorient_angle * torch.tensor([[1.0], [2.0]], device=dev)
-        self._first_turn = self._turns_from(self._zero_heading)[0].clone()
-        self._first_grasp = self._grasp_yaw_for(self._zero_heading)
         self.target_pos = torch.zeros(N, 3, device=dev)
         """Object target position, world frame, (num_envs, 3)."""
         self.target_quat = torch.zeros(N, 4, device=dev)
@@ -372,16 +370,18 @@ class BimanualObjectCommand(ContactGoalBase):
         self.row.masked_fill_(env_mask, 0)
         self.overdue.masked_fill_(env_mask, 0.0)
         self.turns.masked_fill_(env_mask, 0.0)
-        # The object is reset to its rest pose (heading 0) with the robot.
-        first_grasp = self._first_grasp * (self.task == 1)
-        masked_assign_(self.grasp_yaw, env_mask, first_grasp)
-        # Repose: two targets from the bank. Reorient: the rest pose until the first hold, then one
-        # turn from rest (the object is reset to its rest pose with the robot).
-        rest_pos, rest_quat = self._rest()
+        # Reorient plans from the object's heading as the reset left it: the rest pose unless a
+        # reset event turned it (e.g. mdp.reset_object_pose_uniform).
+        heading = self.heading
+        masked_assign_(self.grasp_yaw, env_mask, self._grasp_yaw_for(heading) * (self.task == 1))
+        # Repose: two targets from the bank. Reorient: the object as it stands until the first hold,
+        # then one turn from there (targets at the rest position).
+        rest_pos, _ = self._rest()
+        as_is, first_turn = self._turns_from(heading - self.params.reorient_angle)
         (pos, quat), (next_pos, next_quat) = self._repose_target(), self._repose_target()
         r = (self.task == 0)[:, None]
-        self._set_targets(env_mask, torch.where(r, pos, rest_pos), torch.where(r, quat, rest_quat),
-                          torch.where(r, next_pos, rest_pos), torch.where(r, next_quat, self._first_turn))
+        self._set_targets(env_mask, torch.where(r, pos, rest_pos), torch.where(r, quat, as_is),
+                          torch.where(r, next_pos, rest_pos), torch.where(r, next_quat, first_turn))
         self._draw_duration(env_mask, self.params.command_duration)
 
     def refresh(self) -> None:
