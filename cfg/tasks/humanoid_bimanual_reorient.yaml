@@ -7,3 +7,9 @@ env:
     object_pose:
       params:
         tasks: [reorient]
+  events:
+    # The box starts turned U(-45, 45) degrees (all its headings, by its 90 degree symmetry): from
+    # rest at heading 0 every episode's first hold would start at the one offset, and the later
+    # holds, which start wherever the last turn left the box, would be learnt only mid-episode.
+    object_heading: {func: reset_object_pose_uniform, mode: reset,
+                     params: {object_name: object, pose_range: {yaw: [-0.785398, 0.785398]}}}
