@@ -6,7 +6,8 @@ for one ``reorient_angle`` more: a 45 degree turn of a box (yaw symmetry 90 degr
 faces over [offset, offset + 45 deg] with offset in [-67.5, 22.5] deg. This rolls the policy out
 and, for every hold command that ends in the rollout (not cut by a reset), records its start
 offset, whether the turn was made (the command's pose goal), the object's turn during it, and each
-hand's distance to its contact goal when the hold began; then tables them by start offset.
+hand's distance to its contact goal when the hold began; then tables them by start offset, and
+gives each hand's contact-plan deviation over the rollout (extra and missing contact).
 ``--reach`` instead tables, without a policy, how far each hand's site stays from its reorient
 contact point (IK from the default pose, plain MuJoCo, collisions ignored) with the box's faces
 turned by each offset from -90 to 90 degrees on the table.
@@ -151,15 +152,25 @@ def main(argv=None) -> int:
         return 2
     robot = env.robot
     log = HoldLog(env.num_envs, robot.num_ee, env.device)
+    # Contact-plan deviation per hand, split as in plan_tracking.py: touching where the plan wants
+    # the hand off ("extra", e.g. a hand kept on the object through a detach) or the reverse.
+    extra = torch.zeros(robot.num_ee, device=env.device)
+    missing = torch.zeros(robot.num_ee, device=env.device)
+    counted = torch.zeros((), device=env.device)
     obs = env.reset()
     policy.reset()
     with torch.inference_mode():
         for _ in range(args.steps):
-            holding, row = cmd.indicator.all(dim=1), cmd.row.clone()
+            holding, row, wanted = cmd.indicator.all(dim=1), cmd.row.clone(), cmd.indicator.clone()
             obs, _, dones, _ = env.step(policy(obs))
             policy.reset(dones)
             log.steps += 1
             reset = dones.bool()
+            live = (~reset)[:, None]
+            contact = robot.ee_contact
+            extra += (contact & ~wanted & live).sum(dim=0)
+            missing += (~contact & wanted & live).sum(dim=0)
+            counted += live.sum()
             advanced = (cmd.row != row) & ~reset
             heading = cmd.heading
             # A hold that ended in this step: made when the command's goal was reached in it.
@@ -191,6 +202,9 @@ def main(argv=None) -> int:
               " ".join(f"{float(r[:, 4 + e].mean()):{w}.3f}" for e in range(robot.num_ee)))
     print(f"{'all':>20s} {rows.shape[0]:6d} {float(rows[:, 1].mean()):6.0%} {math.degrees(float(rows[:, 2].mean())):11.1f} "
           f"{float(rows[:, 3].mean()):9.2f} " + " ".join(f"{float(rows[:, 4 + e].mean()):{w}.3f}" for e in range(robot.num_ee)))
+    shares = ", ".join(f"{n} extra {float(extra[e] / counted):.3f} missing {float(missing[e] / counted):.3f}"
+                       for e, n in enumerate(robot.ee_names))
+    print(f"contact-plan deviation per hand (share of env steps): {shares}")
     return 0
 
 
