@@ -46,14 +46,19 @@ def _uniform(env, ranges: dict[str, tuple[float, float]], keys=_POSE_KEYS) -> to
     return sample_uniform(lo, hi, (env.num_envs, len(keys)), env.device)
 
 
+def _offset_pose(pos: torch.Tensor, quat: torch.Tensor, offsets: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    """A default pose (3,), (4,) moved by ``offsets`` (num_envs, 6: x, y, z in the world frame,
+    roll, pitch, yaw about the default orientation's axes): positions (num_envs, 3), orientations (num_envs, 4)."""
+    turn = quat_from_euler_xyz(offsets[:, 3], offsets[:, 4], offsets[:, 5])
+    return pos + offsets[:, :3], quat_mul(quat.expand(offsets.shape[0], 4), turn)
+
+
 def reset_root_state_uniform(env: "ManagerBasedRlEnv", env_mask: torch.Tensor,
                              pose_range: dict[str, tuple[float, float]],
                              velocity_range: dict[str, tuple[float, float]] | None = None) -> None:
     """Base pose = default + uniform offsets (x, y, z, roll, pitch, yaw); velocity uniform."""
     robot = env.robot
-    pose = _uniform(env, pose_range)
-    pos = robot.default_root_pos + pose[:, :3]
-    quat = quat_mul(robot.default_root_quat.expand(env.num_envs, 4), quat_from_euler_xyz(pose[:, 3], pose[:, 4], pose[:, 5]))
+    pos, quat = _offset_pose(robot.default_root_pos, robot.default_root_quat, _uniform(env, pose_range))
     vel = _uniform(env, velocity_range or {})
     robot.write_root_state(env_mask, pos, quat, vel[:, :3], vel[:, 3:])
 
@@ -67,9 +72,7 @@ def reset_object_pose_uniform(env: "ManagerBasedRlEnv", env_mask: torch.Tensor,
         raise ConfigError(f"reset_object_pose_uniform: unknown object '{object_name}'; "
                           f"scene objects: {', '.join(env.objects) or '(none)'}")
     obj = env.objects[object_name]
-    pose = _uniform(env, pose_range)
-    quat = quat_mul(obj.default_quat.expand(env.num_envs, 4), quat_from_euler_xyz(pose[:, 3], pose[:, 4], pose[:, 5]))
-    obj.write_state(env_mask, obj.default_pos + pose[:, :3], quat)
+    obj.write_state(env_mask, *_offset_pose(obj.default_pos, obj.default_quat, _uniform(env, pose_range)))
 
 
 def reset_joints_by_scale(env: "ManagerBasedRlEnv", env_mask: torch.Tensor,
@@ -94,6 +97,9 @@ def reset_joints_by_offset(env: "ManagerBasedRlEnv", env_mask: torch.Tensor,
     its joints: without it the PD target is still the default pose and the limbs spring back to it
     in the first steps, so the policy would never meet the drawn posture at rest.
     """
+    terms = env.action_manager.terms
+    if hold_action is not None and hold_action not in terms:
+        raise ConfigError(f"reset_joints_by_offset: unknown hold_action '{hold_action}'; action terms: {', '.join(terms)}")
     robot = env.robot
     idx = robot.joint_index(joints)
     default = robot.default_joint_pos[idx]                       # (num_selected,)
@@ -104,9 +110,6 @@ def reset_joints_by_offset(env: "ManagerBasedRlEnv", env_mask: torch.Tensor,
     vel[:, idx] = sample_uniform(*velocity_range, shape, env.device)
     robot.write_joint_state(env_mask, pos, vel)
     if hold_action is not None:
-        terms = env.action_manager.terms
-        if hold_action not in terms:
-            raise ConfigError(f"reset_joints_by_offset: unknown hold_action '{hold_action}'; action terms: {', '.join(terms)}")
         term = terms[hold_action]
         term.start_at(env_mask, pos[:, robot.joint_index(term.params.joints)])
 
