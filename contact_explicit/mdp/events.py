@@ -14,7 +14,7 @@ import torch
 
 from contact_explicit.utils.batched import masked_assign_, sample_uniform
 from contact_explicit.utils.config import ConfigError
-from contact_explicit.utils.math import quat_from_euler_xyz, quat_mul
+from contact_explicit.utils.math import offset_pose
 
 if TYPE_CHECKING:
     from contact_explicit.envs import ManagerBasedRlEnv
@@ -46,19 +46,12 @@ def _uniform(env, ranges: dict[str, tuple[float, float]], keys=_POSE_KEYS) -> to
     return sample_uniform(lo, hi, (env.num_envs, len(keys)), env.device)
 
 
-def _offset_pose(pos: torch.Tensor, quat: torch.Tensor, offsets: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-    """A default pose (3,), (4,) moved by ``offsets`` (num_envs, 6: x, y, z in the world frame,
-    roll, pitch, yaw about the default orientation's axes): positions (num_envs, 3), orientations (num_envs, 4)."""
-    turn = quat_from_euler_xyz(offsets[:, 3], offsets[:, 4], offsets[:, 5])
-    return pos + offsets[:, :3], quat_mul(quat.expand(offsets.shape[0], 4), turn)
-
-
 def reset_root_state_uniform(env: "ManagerBasedRlEnv", env_mask: torch.Tensor,
                              pose_range: dict[str, tuple[float, float]],
                              velocity_range: dict[str, tuple[float, float]] | None = None) -> None:
     """Base pose = default + uniform offsets (x, y, z, roll, pitch, yaw); velocity uniform."""
     robot = env.robot
-    pos, quat = _offset_pose(robot.default_root_pos, robot.default_root_quat, _uniform(env, pose_range))
+    pos, quat = offset_pose(robot.default_root_pos, robot.default_root_quat, _uniform(env, pose_range))
     vel = _uniform(env, velocity_range or {})
     robot.write_root_state(env_mask, pos, quat, vel[:, :3], vel[:, 3:])
 
@@ -72,7 +65,7 @@ def reset_object_pose_uniform(env: "ManagerBasedRlEnv", env_mask: torch.Tensor,
         raise ConfigError(f"reset_object_pose_uniform: unknown object '{object_name}'; "
                           f"scene objects: {', '.join(env.objects) or '(none)'}")
     obj = env.objects[object_name]
-    obj.write_state(env_mask, *_offset_pose(obj.default_pos, obj.default_quat, _uniform(env, pose_range)))
+    obj.write_state(env_mask, *offset_pose(obj.default_pos, obj.default_quat, _uniform(env, pose_range)))
 
 
 def reset_joints_by_scale(env: "ManagerBasedRlEnv", env_mask: torch.Tensor,

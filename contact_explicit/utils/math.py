@@ -60,6 +60,13 @@ def quat_from_euler_xyz(roll: torch.Tensor, pitch: torch.Tensor, yaw: torch.Tens
     return torch.addcmul(products[..., :4], products[..., 4:], signs)
 
 
+def offset_pose(pos: torch.Tensor, quat: torch.Tensor, offsets: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    """A pose (3,), (4,) moved by ``offsets`` (n, 6: x, y, z in the world frame, then roll, pitch,
+    yaw applied after ``quat``): positions (n, 3), orientations (n, 4)."""
+    turn = quat_from_euler_xyz(offsets[:, 3], offsets[:, 4], offsets[:, 5])
+    return pos + offsets[:, :3], quat_mul(quat.expand(offsets.shape[0], 4), turn)
+
+
 def yaw_from_quat(q: torch.Tensor) -> torch.Tensor:
     """Heading angle (rad) of q about the world z axis, (...,)."""
     w, x, y, z = q.unbind(-1)

@@ -35,7 +35,7 @@ from contact_explicit.mdp.events import range_bounds
 from contact_explicit.sim.objects import contact_locations
 from contact_explicit.utils.batched import masked_assign_, sample_uniform
 from contact_explicit.utils.config import ConfigError
-from contact_explicit.utils.math import (quat_angle_error, quat_apply, quat_conjugate, quat_from_euler_xyz, quat_mul,
+from contact_explicit.utils.math import (offset_pose, quat_angle_error, quat_apply, quat_conjugate, quat_mul,
                                          rotate_z, yaw_from_quat)
 
 TASKS = ("repose", "reorient")
@@ -234,9 +234,7 @@ class BimanualObjectCommand(ContactGoalBase):
     def _poses_from_offsets(self, o: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """Offsets from the rest pose (M, 6: position, roll-pitch-yaw) as world positions (M, 3)
         and orientations (M, 4)."""
-        pos = self.object.default_pos + o[:, :3]
-        quat = quat_mul(self.object.default_quat.expand(o.shape[0], 4), quat_from_euler_xyz(o[:, 3], o[:, 4], o[:, 5]))
-        return pos, quat
+        return offset_pose(self.object.default_pos, self.object.default_quat, o)
 
     def target_bank(self, scale: float = 1.0) -> tuple[torch.Tensor, torch.Tensor]:
         """Every repose target of the bank at range ``scale``: positions (size, 3) and
