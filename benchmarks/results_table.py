@@ -16,7 +16,8 @@ from pathlib import Path
 DEFAULT_METRICS = ("hamming_distance", "contact_location_error", "fall_rate", "episodes")
 #: The default for an evaluation with an object-pose command (it has ``object_pos_error``).
 OBJECT_METRICS = ("object_pos_error_episode_mean", "object_pos_error_episode_se", "object_rot_error_episode_mean",
-                  "object_rot_error_episode_se", "hamming_distance", "contact_location_error",
+                  "object_rot_error_episode_se", "object_rot_error_at_goal_end", "object_rot_error_at_goal_end_se",
+                  "goal_ends", "hamming_distance", "contact_location_error",
                   "goals_reached_episode_mean", "goals_at_least_4_share", "longest_goal_streak_episode_mean",
                   "goal_streak_at_least_4_share", "fall_rate", "measured_episodes")
 

@@ -6,6 +6,7 @@ import sys
 from pathlib import Path
 
 import pytest
+import torch
 
 from contact_explicit.rl.runner import make_env
 from contact_explicit.tasks import load_task
@@ -18,6 +19,19 @@ def small_task(name: str = "Quadruped-Velocity", num_envs: int = 4, overrides: t
     """A task config shrunk for CPU tests."""
     return load_task(name, [f"env.num_envs={num_envs}", "agent.num_steps_per_env=4",
                             "agent.algorithm.num_mini_batches=2", *overrides])
+
+
+class FlailPolicy:
+    """Large random actions (feet lift and land at random), no recurrent state."""
+
+    def __init__(self, num_actions: int):
+        self.num_actions = num_actions
+
+    def __call__(self, obs):
+        return 2.0 * torch.rand(obs.batch_size[0], self.num_actions) - 1.0
+
+    def reset(self, dones=None):
+        pass
 
 
 @pytest.fixture(scope="module")

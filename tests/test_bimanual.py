@@ -22,7 +22,7 @@ from contact_explicit.utils.math import (
     quat_mul,
     yaw_from_quat,
 )
-from tests.conftest import small_task, train_and_play
+from tests.conftest import FlailPolicy, small_task, train_and_play
 
 from scripted_lift import ScriptedHands, arm_chains, lift_trial
 
@@ -280,6 +280,8 @@ def test_only_a_reorient_turn_not_made_is_a_missed_goal(bimanual_env):
     cmd.target_pos.copy_(obj.pos_w)
     cmd.target_quat.copy_(obj.quat_w)
     cmd.target_pos[1:3, 2] += 0.2
+    zero = torch.zeros(1)
+    cmd.target_quat[1] = quat_mul(obj.quat_w[1:2], quat_from_euler_xyz(zero, zero, torch.full((1,), 0.3)))[0]
     cmd.time_left_contact.fill_(-cmd.params.max_overdue_s)
     cmd.overdue.fill_(cmd.params.max_overdue_s)
     found = env.sim.sensordata[:, env.robot._ee_found].clone()
@@ -289,6 +291,11 @@ def test_only_a_reorient_turn_not_made_is_a_missed_goal(bimanual_env):
     assert cmd.goal_reached.tolist() == [1.0, 0.0, 0.0, 0.0]
     assert cmd.goal_missed.tolist() == [0.0, 1.0, 0.0, 0.0]
     assert cmd.row.tolist() == [2, 2, 2, 1]           # every command moved on
+    # Both reorient holds ended, the turn made or given up, with the errors they ended with; the
+    # repose target not reached is no goal's end, nor is a detach command.
+    assert cmd.goal_ended.tolist() == [True, True, False, False]
+    assert cmd.goal_end_pos_error[:2].tolist() == pytest.approx([0.0, 0.2], abs=1e-5)
+    assert cmd.goal_end_rot_error[:2].tolist() == pytest.approx([0.0, 0.3], abs=1e-3)
 
 
 def test_shapes_yaw_symmetry():
@@ -682,3 +689,34 @@ def test_reset_with_the_hands_on_the_object_rejects_bad_settings():
         make_env(small_task("Humanoid-Bimanual-Repose", 2, (
             "env.events.hands_on_object={func: ResetHandsOnObject, mode: reset, params: {action_name: legs}}",)),
             device="cpu", verbose=False)
+
+
+def test_evaluation_reports_the_errors_each_goal_ends_with(bimanual_env):
+    from contact_explicit.rl.evaluate import evaluate
+
+    env = bimanual_env
+    cmd = env.command_manager.get("object_pose")
+    ends: dict[str, list[float]] = {"reorient": [], "repose": []}
+
+    def check(step, evaluator):
+        counted = cmd.goal_ended & (env.episode_length_buf >= evaluator.min_episode_steps)
+        for t, task in enumerate(("repose", "reorient")):
+            ends[task].extend(cmd.goal_end_rot_error[counted & (cmd.task == t)].tolist())
+
+    # Short commands given up soon: flailing arms end a reorient hold every 0.3 s or so.
+    saved = cmd.params.command_duration, cmd.params.max_overdue_s
+    cmd.params.command_duration, cmd.params.max_overdue_s = (0.2, 0.2), 0.1
+    try:
+        torch.manual_seed(3)
+        metrics = evaluate(env, FlailPolicy(env.num_actions), steps=200, warmup_steps=0, callback=check)
+    finally:
+        cmd.params.command_duration, cmd.params.max_overdue_s = saved
+    every = torch.tensor(ends["reorient"] + ends["repose"], dtype=torch.float64)
+    assert len(ends["reorient"]) >= 4, ends
+    assert metrics["goal_ends"] == len(every)
+    assert metrics["reorient/goal_ends"] == len(ends["reorient"])
+    assert metrics["object_rot_error_at_goal_end"] == pytest.approx(float(every.mean()), abs=1e-6)
+    assert metrics["object_rot_error_at_goal_end_se"] == pytest.approx(float(every.std() / math.sqrt(len(every))),
+                                                                       abs=1e-6)
+    # A turn given up ends far from its target: the end error is no all-steps mean in disguise.
+    assert metrics["reorient/object_rot_error_at_goal_end"] > 0.2

@@ -23,7 +23,7 @@ from contact_explicit.sim import SceneCfg, SimCfg, Simulation, build_scene
 from contact_explicit.sim.articulation import Articulation
 from contact_explicit.sim.scene import BoxCfg, TerrainCfg
 from contact_explicit.utils.config import ConfigError
-from tests.conftest import small_task, train_and_play
+from tests.conftest import FlailPolicy, small_task, train_and_play
 
 # (I_1, s, delta) -> phase
 PHASE_CASES = [
@@ -251,19 +251,6 @@ def test_foothold_heights_follow_the_terrain():
     assert torch.allclose(p[0, :, 2], torch.tensor([0.022, 0.122]))
 
 
-class _FlailPolicy:
-    """Large random actions (feet lift and land at random), no recurrent state."""
-
-    def __init__(self, num_actions: int):
-        self.num_actions = num_actions
-
-    def __call__(self, obs):
-        return 2.0 * torch.rand(obs.batch_size[0], self.num_actions) - 1.0
-
-    def reset(self, dones=None):
-        pass
-
-
 def test_evaluation_reports_each_gait():
     from contact_explicit.rl.evaluate import evaluate
 
@@ -284,7 +271,7 @@ def test_evaluation_reports_each_gait():
             n.add_(valid)
         wanted["prev"] = g.indicator.clone()
 
-    metrics = evaluate(env, _FlailPolicy(env.num_actions), steps=steps, warmup_steps=warmup + 1, callback=check)
+    metrics = evaluate(env, FlailPolicy(env.num_actions), steps=steps, warmup_steps=warmup + 1, callback=check)
     assert n.sum() > 0 and len(set(ham.tolist())) > 2   # per-step mismatches vary: a real check
     for gait, envs in {"trot": [0, 1], "pace": [2], "bound": [3], "jump": [4], "crawl": [5]}.items():
         expected = float(ham[envs].sum() / n[envs].sum())
@@ -317,7 +304,7 @@ def test_evaluation_per_episode_mean_and_standard_error():
 
     # 35-step episodes, 80 steps: every env finishes two (the first step has no "prev": the
     # evaluator's first measured step needs episode step 25 anyway).
-    metrics = evaluate(env, _FlailPolicy(env.num_actions), steps=80, warmup_steps=0, callback=check)
+    metrics = evaluate(env, FlailPolicy(env.num_actions), steps=80, warmup_steps=0, callback=check)
     ep = torch.tensor(episodes, dtype=torch.float64)
     assert len(episodes) == metrics["measured_episodes"] == 8
     assert metrics["hamming_distance_episode_mean"] == pytest.approx(float(ep.mean()), abs=1e-9)
@@ -349,7 +336,7 @@ def test_evaluation_longest_streak_of_goals_in_a_row():
         for t in (streak, longest, goals):
             t[ended] = 0.0
 
-    metrics = evaluate(env, _FlailPolicy(env.num_actions), steps=120, warmup_steps=0, callback=check, goals_at_least=2)
+    metrics = evaluate(env, FlailPolicy(env.num_actions), steps=120, warmup_steps=0, callback=check, goals_at_least=2)
     ep = torch.tensor(episodes, dtype=torch.float64)
     assert len(episodes) == metrics["measured_episodes"] == 8
     # Some episode's streak was cut short by a missed goal: the reset is exercised.

@@ -13,7 +13,10 @@ Two kinds of metrics come out of :func:`evaluate`:
   error ``velocity_error_xy`` (m/s) and ``yaw_rate_error`` (rad/s); for every
   :class:`~contact_explicit.mdp.commands.ContactGoalBase`, ``hamming_distance`` (desired vs
   actual contact, per foot and step) and ``contact_location_error`` (m, feet wanted and touching),
-  and for object-pose goals ``object_pos_error`` (m) and ``object_rot_error`` (rad);
+  and for object-pose goals ``object_pos_error`` (m) and ``object_rot_error`` (rad), means over
+  every step (goals in progress included), and the errors each goal ends with (a reorient turn
+  made or given up, a repose target reached), ``object_{pos,rot}_error_at_goal_end`` with their
+  standard errors (``..._se``) over the ``goal_ends``;
   plus ``fall_rate`` (share of finished episodes that ended by a failure, not a time-out),
   ``fall_fraction_started`` (falls per episode started, unfinished ones counted as not fallen)
   and ``episodes``. Contact-goal commands with groups (``eval_groups()``: the gait of each env, or
@@ -112,6 +115,9 @@ class Evaluator:
         self._goal_sums = {name: (zero(), zero(), zero()) for name in self.goal_terms}
         # Object-pose goals (manipulation): summed position and rotation errors over valid env-steps.
         self._pose_sums = {name: (zero(), zero()) for name, t in self.goal_terms.items() if hasattr(t, "pos_error")}
+        # ... and at each goal's end (terms with ``goal_ended``): per group and over all (last
+        # column), the count, sum and sum of squares of the position and rotation errors, (5, groups + 1).
+        self._end_sums: dict[str, torch.Tensor] = {}
         self._goal_steps = zero()
         # Per group (gait or task) of each contact-goal term with groups: a (len(GROUP_SUMS), groups)
         # block of sums, in GROUP_SUMS order.
@@ -123,6 +129,10 @@ class Evaluator:
                 self._groups[name] = list(groups[1])
                 self._group_sums[name] = torch.zeros(len(self.GROUP_SUMS), len(groups[1]),
                                                      dtype=torch.float64, device=device)
+        for name, term in self.goal_terms.items():
+            if hasattr(term, "goal_ended"):
+                self._end_sums[name] = torch.zeros(5, len(self._groups.get(name, ())) + 1,
+                                                   dtype=torch.float64, device=device)
         self._episodes = zero()
         self._falls = zero()
         # Per-episode statistics of each contact-goal term: running sums of the episode in progress,
@@ -216,6 +226,12 @@ class Evaluator:
                     one_hot = torch.nn.functional.one_hot(group_of[name], len(self._groups[name])).to(f64)
                     self._group_sums[name] += rows @ one_hot
                     member = torch.cat([one_hot, member], dim=1)
+                if name in self._end_sums:
+                    ended = (term.goal_ended & valid).to(f64)
+                    end_pos, end_rot = term.goal_end_pos_error.to(f64), term.goal_end_rot_error.to(f64)
+                    rows = torch.stack([ended, ended * end_pos, ended * end_pos.square(),
+                                        ended * end_rot, ended * end_rot.square()])  # (5, num_envs)
+                    self._end_sums[name] += rows @ member
                 run = self._ep_run[name]
                 reached = term.goal_reached.to(f64)
                 run[:, :7] += torch.cat([step, reached[None]]).T
@@ -283,6 +299,15 @@ class Evaluator:
                     out[f"{prefix}{group}/object_rot_error"] = ratio(sums["rot_err"][g], sums["steps"][g])
                 out[f"{prefix}{group}/fall_rate"] = ratio(sums["falls"][g], sums["episodes"][g])
                 out[f"{prefix}{group}/episodes"] = float(sums["episodes"][g])
+        for name, sums in self._end_sums.items():
+            prefix = "" if single_goal else f"{name}/"
+            columns = [*(f"{g}/" for g in self._groups.get(name, ())), ""]
+            for c, column in enumerate(columns):
+                n = float(sums[0, c])
+                out[f"{prefix}{column}goal_ends"] = n
+                for quantity, row in (("pos", 1), ("rot", 3)):
+                    key = f"{prefix}{column}object_{quantity}_error_at_goal_end"
+                    out[key], out[f"{key}_se"] = _mean_and_se(n, float(sums[row, c]), float(sums[row + 1, c]))
         k = self.goals_at_least
         names_out = [*self.EPISODE_METRICS, f"goals_at_least_{k}", f"goal_streak_at_least_{k}"]
         for name, stats in self._ep_stats.items():
@@ -298,10 +323,7 @@ class Evaluator:
                     if "_at_least_" in metric:
                         out[f"{key}_share"] = s1 / n if n > 0 else math.nan
                         continue
-                    mean = s1 / n if n > 0 else math.nan
-                    var = (s2 - n * mean * mean) / (n - 1) if n > 1 else math.nan
-                    out[f"{key}_episode_mean"] = mean
-                    out[f"{key}_episode_se"] = math.sqrt(max(var, 0.0) / n) if n > 1 else math.nan
+                    out[f"{key}_episode_mean"], out[f"{key}_episode_se"] = _mean_and_se(n, s1, s2)
                 out[f"{prefix}{column}measured_episodes"] = float(stats[0, 0, c])
         out["fall_rate"] = ratio(self._falls, self._episodes)
         # Episodes started = one per env plus one per reset; unfinished ones count as not fallen.
@@ -315,6 +337,14 @@ class Evaluator:
     def close(self) -> None:
         """Restore the env's log interval."""
         self.env.cfg.log_interval = self._saved_log_interval
+
+
+def _mean_and_se(n: float, s1: float, s2: float) -> tuple[float, float]:
+    """Mean and standard error of the mean of ``n`` samples from their sum ``s1`` and sum of
+    squares ``s2`` (NaN where too few)."""
+    mean = s1 / n if n > 0 else math.nan
+    var = (s2 - n * mean * mean) / (n - 1) if n > 1 else math.nan
+    return mean, (math.sqrt(max(var, 0.0) / n) if n > 1 else math.nan)
 
 
 def evaluate(

@@ -188,6 +188,13 @@ class BimanualObjectCommand(ContactGoalBase):
         self.next_target_quat = torch.zeros(N, 4, device=dev)
         """The target orientation after the current one, (num_envs, 4)."""
         self._init_goal_buffers(E)
+        self.goal_ended = torch.zeros(N, dtype=torch.bool, device=dev)
+        """Where a pose goal ended this step, (num_envs,) bool: a reorient hold (turn made or given
+        up) or a repose target reached. Its errors at that moment are ``goal_end_*_error``."""
+        self.goal_end_pos_error = torch.zeros(N, device=dev)
+        """Object position error the goal ended with (m), (num_envs,); valid where ``goal_ended``."""
+        self.goal_end_rot_error = torch.zeros(N, device=dev)
+        """Object rotation error the goal ended with (rad), (num_envs,); valid where ``goal_ended``."""
         self.metrics.update({"object_pos_error": torch.zeros(N, device=dev),
                              "object_rot_error": torch.zeros(N, device=dev),
                              "pose_goals_reached": torch.zeros(N, device=dev)})
@@ -325,7 +332,8 @@ class BimanualObjectCommand(ContactGoalBase):
         p = self.params
         self._update_metrics()
         self._steps += 1
-        pose_ok = (self.pos_error < p.pos_threshold) & (self.rot_error < p.rot_threshold)
+        pos_err, rot_err = self.pos_error, self.rot_error
+        pose_ok = (pos_err < p.pos_threshold) & (rot_err < p.rot_threshold)
         is_repose = self.task == 0
         holding = self.indicator.all(dim=1)
 
@@ -353,6 +361,11 @@ class BimanualObjectCommand(ContactGoalBase):
         self.turns += starts_hold.float()
         # ... and regrasps when a hold ends: the detach command's reach targets the new points.
         ends_hold = advance & ~is_repose & holding
+        # The errors a goal ends with, before its target moves on: per turn, a reorient error
+        # comparable across policies (the all-steps mean also counts turns in progress).
+        self.goal_ended.copy_(ends_hold | (is_repose & reached))
+        self.goal_end_pos_error.copy_(pos_err)
+        self.goal_end_rot_error.copy_(rot_err)
         heading = self.heading
         masked_assign_(self.grasp_yaw, ends_hold, self._grasp_yaw_for(heading))
         self._advance_repose(is_repose & reached)
@@ -368,6 +381,7 @@ class BimanualObjectCommand(ContactGoalBase):
         self.row.masked_fill_(env_mask, 0)
         self.overdue.masked_fill_(env_mask, 0.0)
         self.turns.masked_fill_(env_mask, 0.0)
+        self.goal_ended.masked_fill_(env_mask, False)
         # Reorient plans from the object's heading as the reset left it: the rest pose unless a
         # reset event turned it (e.g. mdp.reset_object_pose_uniform).
         heading = self.heading
