@@ -129,7 +129,6 @@ class Evaluator:
                 self._groups[name] = list(groups[1])
                 self._group_sums[name] = torch.zeros(len(self.GROUP_SUMS), len(groups[1]),
                                                      dtype=torch.float64, device=device)
-        for name, term in self.goal_terms.items():
             if hasattr(term, "goal_ended"):
                 self._end_sums[name] = torch.zeros(5, len(self._groups.get(name, ())) + 1,
                                                    dtype=torch.float64, device=device)
