@@ -720,3 +720,24 @@ def test_evaluation_reports_the_errors_each_goal_ends_with(bimanual_env):
                                                                        abs=1e-6)
     # A turn given up ends far from its target: the end error is no all-steps mean in disguise.
     assert metrics["reorient/object_rot_error_at_goal_end"] > 0.2
+
+
+def test_object_errors_are_per_step_means_over_the_episode(bimanual_env):
+    env = bimanual_env
+    cmd = env.command_manager.get("object_pose")
+    torch.manual_seed(5)
+    env.reset()
+    pos, rot = [], []
+    for _ in range(12):
+        # Each step is measured against the targets it acted on (a reached repose target moves on).
+        target_pos, target_quat = cmd.target_pos.clone(), cmd.target_quat.clone()
+        env.step(2.0 * torch.rand(env.num_envs, env.num_actions) - 1.0)
+        pos.append((cmd.object.pos_w - target_pos).norm(dim=1))
+        rot.append(quat_angle_error(cmd.object.quat_w, target_quat))
+    assert (env.episode_length_buf == 12).all()                       # no env reset on the way
+    metrics = cmd.episode_metrics()
+    # The first step of an episode is not measured (the reset state, in a step that resets).
+    pos, rot = torch.stack(pos[1:]), torch.stack(rot[1:])
+    assert torch.allclose(metrics["object_pos_error"], pos.mean(dim=0), atol=1e-6)
+    assert torch.allclose(metrics["object_rot_error"], rot.mean(dim=0), atol=1e-6)
+    assert float(pos.std(dim=0).max()) > 1e-4                         # the arms moved the object

@@ -330,9 +330,13 @@ class BimanualObjectCommand(ContactGoalBase):
 
     def compute(self, dt: float) -> None:
         p = self.params
-        self._update_metrics()
-        self._steps += 1
         pos_err, rot_err = self.pos_error, self.rot_error
+        self._update_metrics()
+        # The object's errors join the contact metrics here, computed once for both and the goal rule.
+        acted = (self._steps > 0).float()
+        self.metrics["object_pos_error"] += pos_err * acted
+        self.metrics["object_rot_error"] += rot_err * acted
+        self._steps += 1
         pose_ok = (pos_err < p.pos_threshold) & (rot_err < p.rot_threshold)
         is_repose = self.task == 0
         holding = self.indicator.all(dim=1)
@@ -398,12 +402,6 @@ class BimanualObjectCommand(ContactGoalBase):
 
     def refresh(self) -> None:
         self._refresh()
-
-    def _update_metrics(self) -> None:
-        super()._update_metrics()
-        acted = (self._steps > 0).float()
-        self.metrics["object_pos_error"] += self.pos_error * acted
-        self.metrics["object_rot_error"] += self.rot_error * acted
 
     def episode_metrics(self) -> dict[str, torch.Tensor]:
         out = super().episode_metrics()
