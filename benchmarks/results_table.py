@@ -13,7 +13,7 @@ import math
 import sys
 from pathlib import Path
 
-DEFAULT_METRICS = ("hamming_distance", "contact_location_error", "fall_rate", "episodes")
+DEFAULT_METRICS = ("hamming_distance", "hamming_distance_per_command", "contact_location_error", "fall_rate", "episodes")
 #: The default for an evaluation with an object-pose command (it has ``object_pos_error``).
 OBJECT_METRICS = ("object_pos_error_episode_mean", "object_pos_error_episode_se", "object_rot_error_episode_mean",
                   "object_rot_error_episode_se", "object_rot_error_at_goal_end", "object_rot_error_at_goal_end_se",

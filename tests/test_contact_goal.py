@@ -392,3 +392,72 @@ def test_plan_tracking_profile_counts_deviation_by_step_of_the_command():
     # step 0: (0 + 0.5 + 0.5 + 0) / 4; step 1: env 0's 1.0, then 0 and 0 -> 1/3; step 2+: 0.5, 0, 0.5, 0 -> 0.25.
     assert torch.allclose(dev, torch.tensor([0.25, 1 / 3, 0.25]))
     assert torch.allclose(share, torch.tensor([4, 3, 4]) / 11)
+
+
+def test_command_deviation_counts_a_foot_wrong_for_half_of_a_command_or_more():
+    from contact_explicit.rl.evaluate import count_command_deviations
+
+    run = torch.zeros(2, 2 + 2, dtype=torch.float64)
+    no, yes = torch.tensor([False, False]), torch.tensor([True, True])
+    # A command ends in a measured step: the next one counts from its first step on.
+    assert count_command_deviations(run, torch.zeros(2, 2, dtype=torch.bool), yes, yes, no)[1].tolist() == [0, 0]
+    # Ten steps. Env 0: foot 0 wrong in 4 of them (a late lift-off, say), foot 1 in 5.
+    # Env 1: both feet right, but its episode ends at the last step.
+    for k in range(10):
+        differs = torch.tensor([[k < 4, k >= 5], [False, False]])
+        last = k == 9
+        deviating, closed = count_command_deviations(run, differs, yes, torch.tensor([last, False]),
+                                                     torch.tensor([False, last]))
+        if not last:
+            assert closed.tolist() == [0, 0]
+    assert deviating.tolist() == [1.0, 0.0] and closed.tolist() == [1.0, 0.0]
+    # Env 1's next command began in an episode's first step, env 0's after a measured end: only env 0's counts.
+    for k in range(3):
+        deviating, closed = count_command_deviations(run, torch.ones(2, 2, dtype=torch.bool), yes, yes if k == 2 else no, no)
+    assert deviating.tolist() == [2.0, 0.0] and closed.tolist() == [1.0, 0.0]
+    # Steps left unmeasured do not count towards the half.
+    count_command_deviations(run, torch.zeros(2, 2, dtype=torch.bool), yes, no, no)      # 1 right step
+    for _ in range(3):
+        count_command_deviations(run, torch.ones(2, 2, dtype=torch.bool), no, no, no)    # 3 unmeasured wrong ones
+    deviating, closed = count_command_deviations(run, torch.zeros(2, 2, dtype=torch.bool), yes, yes, no)
+    assert deviating.tolist() == [0.0, 0.0] and closed.tolist() == [1.0, 1.0]
+
+
+def test_evaluation_per_command_deviation_per_gait():
+    from contact_explicit.rl.evaluate import evaluate
+
+    torch.manual_seed(8)
+    # 5-step commands given up after 0.04 s overdue: flailing feet close many commands quickly.
+    env = make_env(small_task("Quadruped-MultiGait", 5, ("env.commands.contact_goal.params.command_duration=[0.1,0.1]",
+                                                         "env.commands.contact_goal.params.max_overdue_s=0.04")),
+                   device="cpu", verbose=False)
+    g = env.command_manager.get("contact_goal")
+    g.gait.copy_(torch.arange(5))                    # trot, pace, bound, jump, crawl
+    E = env.robot.num_ee
+    run = [{"wrong": [0] * E, "n": 0, "fresh": False} for _ in range(5)]
+    deviating, closed = [0] * 5, [0] * 5
+    state = {}
+
+    def check(step, evaluator):   # a plain per-env record of every command
+        done = (env.episode_length_buf == 0).tolist()
+        valid = (env.episode_length_buf >= 25).tolist()
+        contact = env.robot.ee_contact.tolist()
+        for i in range(5):
+            r = run[i]
+            if valid[i] and "prev" in state:
+                r["n"] += 1
+                r["wrong"] = [w + (state["prev"][i][e] != contact[i][e]) for e, w in enumerate(r["wrong"])]
+            ended = bool(g.advanced[i])
+            if ended and not done[i] and r["fresh"] and r["n"] > 0:
+                closed[i] += 1
+                deviating[i] += sum(2 * w >= r["n"] for w in r["wrong"])
+            if ended or done[i]:
+                run[i] = {"wrong": [0] * E, "n": 0, "fresh": ended and valid[i] and not done[i]}
+        state["prev"] = g.indicator.tolist()
+
+    metrics = evaluate(env, FlailPolicy(env.num_actions), steps=90, warmup_steps=0, callback=check)
+    assert min(closed) >= 5 and 0 < sum(deviating) < E * sum(closed), (closed, deviating)
+    for i, gait in enumerate(g.gait_table.names):
+        assert metrics[f"{gait}/measured_commands"] == closed[i]
+        assert metrics[f"{gait}/hamming_distance_per_command"] == pytest.approx(deviating[i] / (E * closed[i])), gait
+    assert metrics["hamming_distance_per_command"] == pytest.approx(sum(deviating) / (E * sum(closed)))

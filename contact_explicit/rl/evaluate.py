@@ -12,7 +12,11 @@ Two kinds of metrics come out of :func:`evaluate`:
   :class:`~contact_explicit.mdp.commands.velocity.UniformVelocityCommand`, the planar velocity
   error ``velocity_error_xy`` (m/s) and ``yaw_rate_error`` (rad/s); for every
   :class:`~contact_explicit.mdp.commands.ContactGoalBase`, ``hamming_distance`` (desired vs
-  actual contact, per foot and step) and ``contact_location_error`` (m, feet wanted and touching),
+  actual contact, per foot and step), ``hamming_distance_per_command`` (per foot and contact
+  command: a foot deviates in a command when its contact differed from the wanted one for at least
+  half of that command's steps, so a late lift-off or an early landing alone does not count; over
+  the ``measured_commands``, those begun and ended while measured) and ``contact_location_error``
+  (m, feet wanted and touching),
   and for object-pose goals ``object_pos_error`` (m) and ``object_rot_error`` (rad), means over
   every step (goals in progress included), and the errors each goal ends with (a reorient turn
   made or given up, a repose target reached), ``object_{pos,rot}_error_at_goal_end`` with their
@@ -49,7 +53,7 @@ from tensordict import TensorDict
 from contact_explicit.mdp.commands.contact_goal import ContactGoalBase
 from contact_explicit.mdp.commands.velocity import UniformVelocityCommand
 
-__all__ = ["EPISODE_LOG_PREFIXES", "Evaluator", "evaluate"]
+__all__ = ["EPISODE_LOG_PREFIXES", "Evaluator", "count_command_deviations", "evaluate"]
 
 #: ``extras["log"]`` keys with these prefixes are per-episode means (weighted by episode count).
 EPISODE_LOG_PREFIXES: tuple[str, ...] = ("Episode", "Metrics/")
@@ -132,6 +136,14 @@ class Evaluator:
             if hasattr(term, "goal_ended"):
                 self._end_sums[name] = torch.zeros(5, len(self._groups.get(name, ())) + 1,
                                                    dtype=torch.float64, device=device)
+        # Per contact command in progress, (num_envs, num_ee + 2): steps each end-effector's contact
+        # differed from I_1, measured steps, and 1 where the command began while measured; and over
+        # the commands closed, per group and over all (last column), (2, groups + 1): deviating
+        # end-effector-commands and end-effector-commands.
+        self._cmd_run = {name: torch.zeros(env.num_envs, term.indicator.shape[1] + 2, dtype=torch.float64,
+                                           device=device) for name, term in self.goal_terms.items()}
+        self._cmd_sums = {name: torch.zeros(2, len(self._groups.get(name, ())) + 1, dtype=torch.float64,
+                                            device=device) for name in self.goal_terms}
         self._episodes = zero()
         self._falls = zero()
         # Per-episode statistics of each contact-goal term: running sums of the episode in progress,
@@ -231,6 +243,7 @@ class Evaluator:
                     rows = torch.stack([ended, ended * end_pos, ended * end_pos.square(),
                                         ended * end_rot, ended * end_rot.square()])  # (5, num_envs)
                     self._end_sums[name] += rows @ member
+                self._close_commands(name, wanted != contact, valid, done, member)
                 run = self._ep_run[name]
                 reached = term.goal_reached.to(f64)
                 run[:, :7] += torch.cat([step, reached[None]]).T
@@ -249,6 +262,14 @@ class Evaluator:
                 acc = self._log_sums[key] = (torch.zeros_like(value), torch.zeros_like(value))
             acc[0].add_(value * n_done if weighted else value)
             acc[1].add_(n_done if weighted else 1.0)
+
+    def _close_commands(self, name: str, differs: torch.Tensor, valid: torch.Tensor, done: torch.Tensor,
+                        member: torch.Tensor) -> None:
+        """Count this step into term ``name``'s contact commands in progress and add those that
+        ended to its per-command sums (see :func:`count_command_deviations`)."""
+        deviating, closed = count_command_deviations(self._cmd_run[name], differs, valid,
+                                                     self.goal_terms[name].advanced, done)
+        self._cmd_sums[name] += torch.stack([deviating, closed * differs.shape[1]]) @ member
 
     def _close_episodes(self, name: str, closed: torch.Tensor, member: torch.Tensor) -> None:
         """Add the episodes of term ``name`` that ended (``closed``, (num_envs,)) to its statistics;
@@ -283,6 +304,15 @@ class Evaluator:
             suffix = "" if single_goal else f"/{name}"
             out[f"hamming_distance{suffix}"] = ratio(ham, self._goal_steps)
             out[f"contact_location_error{suffix}"] = ratio(err, count)
+        for name, sums in self._cmd_sums.items():
+            suffix = "" if single_goal else f"/{name}"
+            prefix = "" if single_goal else f"{name}/"
+            num_ee = self._cmd_run[name].shape[1] - 2
+            columns = [*(f"{g}/" for g in self._groups.get(name, ())), ""]
+            for c, column in enumerate(columns):
+                head, tail = (f"{prefix}{column}", "") if column else ("", suffix)
+                out[f"{head}hamming_distance_per_command{tail}"] = ratio(sums[0, c], sums[1, c])
+                out[f"{head}measured_commands{tail}"] = float(sums[1, c]) / num_ee
         for name, (pos_sum, rot_sum) in self._pose_sums.items():
             suffix = "" if single_goal else f"/{name}"
             out[f"object_pos_error{suffix}"] = ratio(pos_sum, self._goal_steps)
@@ -336,6 +366,36 @@ class Evaluator:
     def close(self) -> None:
         """Restore the env's log interval."""
         self.env.cfg.log_interval = self._saved_log_interval
+
+
+def count_command_deviations(run: torch.Tensor, differs: torch.Tensor, valid: torch.Tensor, ended: torch.Tensor,
+                             done: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    """One step of the per-command contact-plan deviation; updates ``run`` in place.
+
+    Args:
+        run: (num_envs, num_ee + 2) of the command in progress: steps each end-effector's contact
+            differed from I_1, measured steps, and 1 where the command began while measured.
+        differs: (num_envs, num_ee) bool, actual contact != I_1 in this step.
+        valid: (num_envs,) bool, this step is measured.
+        ended: (num_envs,) bool, the contact command moved on in this step.
+        done: (num_envs,) bool, the episode ended in this step (its command is cut short).
+
+    Returns:
+        ``deviating`` (num_envs,): per command closed now, the end-effectors whose contact differed
+        for at least half of its measured steps; ``closed`` (num_envs,): 1 where a command was
+        closed, one that began and ended while measured. Both float64.
+    """
+    f64 = run.dtype
+    num_ee = differs.shape[1]
+    run[:, :num_ee] += differs.to(f64) * valid.to(f64)[:, None]
+    run[:, num_ee] += valid.to(f64)
+    closed = (ended & ~done & (run[:, num_ee + 1] > 0) & (run[:, num_ee] > 0)).to(f64)
+    deviating = (2.0 * run[:, :num_ee] >= run[:, num_ee:num_ee + 1]).to(f64).sum(dim=1) * closed
+    # The next command starts with the next step; it counts only if measured from then on.
+    restart = ended | done
+    run.masked_fill_(restart[:, None], 0.0)
+    run[:, num_ee + 1] += (restart & valid & ~done).to(f64)
+    return deviating, closed
 
 
 def _mean_and_se(n: float, s1: float, s2: float) -> tuple[float, float]:

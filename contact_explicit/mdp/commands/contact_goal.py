@@ -100,6 +100,9 @@ class ContactGoalBase(CommandTerm):
         (num_envs,): it ends a streak of goals in a row (see ``rl.evaluate``)."""
         self.overdue = torch.zeros(N, device=dev)
         """Time the current contact command has been due without advancing (s), (num_envs,)."""
+        self.advanced = torch.zeros(N, dtype=torch.bool, device=dev)
+        """Where the contact command moved on to the next switch this step (its rule, or overdue),
+        (num_envs,) bool."""
         self.metrics = {k: torch.zeros(N, device=dev) for k in
                         ("contact_location_error", "hamming_distance", "goals_reached")}
         self._loc_count = torch.zeros(N, device=dev)
@@ -116,6 +119,7 @@ class ContactGoalBase(CommandTerm):
         bool; None: every command does)."""
         forced = due & ~ok & (self.overdue >= max_overdue_s)
         advance = ok | forced
+        self.advanced.copy_(advance)
         self.goal_missed.copy_((forced if has_goal is None else forced & has_goal).float())
         # Overdue time grows while a due switch waits, and restarts at 0 otherwise.
         self.overdue.add_(dt).mul_(due & ~advance)
@@ -157,6 +161,7 @@ class ContactGoalBase(CommandTerm):
         self._steps.masked_fill_(env_mask, 0.0)
         self.goal_reached.masked_fill_(env_mask, 0.0)
         self.goal_missed.masked_fill_(env_mask, 0.0)
+        self.advanced.masked_fill_(env_mask, False)
 
     def _update_metrics(self) -> None:
         robot = self.env.robot
