@@ -16,6 +16,7 @@ from contact_explicit.mdp.commands import (
     foothold_positions,
     landing_offsets,
     load_gaits,
+    longest_stance,
     validate_gait,
 )
 from contact_explicit.rl.runner import make_env
@@ -69,6 +70,30 @@ def test_landing_offsets_point_to_the_stance_start():
         for e in range(4):
             target = (k + land[k, e]) % 4
             assert crawl[target, e] == 1 and crawl[(target - 1) % 4, e] == 0
+
+
+def test_longest_stance_of_each_gait():
+    gaits = load_gaits()
+    assert {n: longest_stance(t) for n, t in gaits.items()} == {"trot": 1, "pace": 1, "bound": 1, "jump": 1, "crawl": 3}
+    assert longest_stance(np.array([[1, 0], [1, 1], [0, 1], [1, 1]])) == 3   # foot 0 stands rows 3, 0 and 1 (cyclic)
+    assert GaitTable.build(["crawl", "trot"], 4, "cpu").stance_rows.tolist() == [3, 1]
+
+
+def test_max_stance_turn_scales_each_gaits_yaw_rates():
+    # Command time 0.35 s: a 0.5 rad stance turn allows 0.5 / 0.35 = 1.43 rad/s for trot (1-row
+    # stances; pi rad/s scaled by 0.455) and 0.48 rad/s for crawl (3 rows; scaled by 0.152).
+    torch.manual_seed(4)
+    env = make_env(small_task("Quadruped-MultiGait", 400, ("env.commands.contact_goal.params.gaits=[trot, crawl]",
+                                                           "env.commands.contact_goal.params.curved_fraction=1.0",
+                                                           "env.commands.contact_goal.params.max_stance_turn=0.5")),
+                   device="cpu", verbose=False)
+    g = env.command_manager.get("contact_goal")
+    for gait, bound in ((0, 0.5 / 0.35), (1, 0.5 / 1.05)):
+        rates = g.yaw_rate[g.gait == gait].abs()
+        assert rates.max() <= bound + 1e-6 and rates.max() > 0.9 * bound, (gait, float(rates.max()))
+    with pytest.raises(ConfigError, match=r"max_stance_turn must be > 0 \(rad\) or null, got -0.1"):
+        make_env(small_task("Quadruped-MultiGait", 2, ("env.commands.contact_goal.params.max_stance_turn=-0.1",)),
+                 device="cpu", verbose=False)
 
 
 def test_straight_plan_moves_each_foot_one_stride_per_cycle():

@@ -231,6 +231,11 @@ class ContactGoalCommand(ContactGoalBase):
         """Yaw rate of curved plans (rad/s)."""
         curved_fraction: float = 0.5
         """Fraction of environments following a curved path (the others go straight)."""
+        max_stance_turn: float | None = None
+        """Largest turn of a curved plan while a foot stands (rad): each gait's yaw rates are scaled
+        down so that the rate's bound x command time x the gait's longest stance stays below it;
+        None keeps the sampled rates whatever the gait (the paper's way). With ``switch_gait`` a
+        plan keeps the scale of the gait it was drawn for."""
         resample_plan_on_reset: bool = False
         """Draw a new plan (gait and geometry) at every reset instead of once at start-up."""
         switch_gait: bool = False
@@ -264,6 +269,15 @@ class ContactGoalCommand(ContactGoalBase):
         else:
             self.height = p.contact_height
         self.row_time = 0.5 * (p.command_duration[0] + p.command_duration[1])
+        # Per gait: the factor on its yaw rates. A crawl foot stands three rows, a trot foot one, so
+        # at the same yaw rate a crawl plan turns three times as far under a planted foot.
+        self._yaw_scale = torch.ones(len(p.gaits), device=self.device)
+        if p.max_stance_turn is not None:
+            if not p.max_stance_turn > 0:
+                raise ConfigError(f"{name}.params.max_stance_turn must be > 0 (rad) or null, got {p.max_stance_turn}")
+            peak = max(abs(p.yaw_rate[0]), abs(p.yaw_rate[1]))
+            turn = peak * self.row_time * self.gait_table.stance_rows.float()
+            self._yaw_scale = (p.max_stance_turn / turn.clamp(min=1e-9)).clamp(max=1.0)
         N, dev = self.num_envs, self.device
         if p.foot_x is None:
             self._foot_x = robot.default_ee_pos_b[:, 0].clone()
@@ -312,7 +326,7 @@ class ContactGoalCommand(ContactGoalBase):
         m1, m3 = mask[:, None], mask[:, None, None]
         masked_assign_(self.heading, mask, self._uniform(p.heading))
         curved = torch.rand(self.num_envs, device=self.device) < p.curved_fraction
-        masked_assign_(self.yaw_rate, mask, self._uniform(p.yaw_rate) * curved)
+        masked_assign_(self.yaw_rate, mask, self._uniform(p.yaw_rate) * curved * self._yaw_scale[self.gait])
         masked_assign_(self.stride, mask, self._uniform(p.stride_length))
         masked_assign_(self.width, m1, self._uniform(p.stance_width, self.width.shape[1]))
         masked_assign_(self.offsets, m3, self._uniform(p.foot_offset, *self.offsets.shape[1:]))

@@ -75,6 +75,12 @@ def landing_offsets(rows: np.ndarray) -> np.ndarray:
     return out
 
 
+def longest_stance(rows: np.ndarray) -> int:
+    """The most consecutive rows (cyclic) any end-effector of a gait spends in contact."""
+    land = landing_offsets(rows)
+    return int((-land[rows.astype(bool)]).max()) + 1
+
+
 @dataclass
 class GaitTable:
     """Padded tensors of the selected gaits, indexed by gait id."""
@@ -87,6 +93,8 @@ class GaitTable:
     """(num_gaits, max_rows, num_ee) long landing-row offsets, see :func:`landing_offsets`."""
     num_rows: torch.Tensor
     """(num_gaits,) long rows per cycle."""
+    stance_rows: torch.Tensor
+    """(num_gaits,) long: each gait's longest stance in rows (:func:`longest_stance`): trot 1, crawl 3."""
 
     @classmethod
     def build(cls, names: list[str], num_ee: int, device: str, library: dict[str, np.ndarray] | None = None) -> "GaitTable":
@@ -109,4 +117,5 @@ class GaitTable:
             rows[g, : t.shape[0]] = t.astype(bool)
             landing[g, : t.shape[0]] = land
         return cls(list(names), torch.tensor(rows, device=device), torch.tensor(landing, device=device),
-                   torch.tensor([t.shape[0] for t in tables], device=device))
+                   torch.tensor([t.shape[0] for t in tables], device=device),
+                   torch.tensor([longest_stance(t) for t in tables], device=device))
