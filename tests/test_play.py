@@ -187,3 +187,17 @@ def test_settings_added_since_training_at_their_none_default_are_not_noted():
     del trained["env"]["sim"]["cone"]              # absent, but now set to a value: noted
     (head, line) = play.training_config_note({"task_cfg": trained}, task, robot=None)
     assert "1 setting(s) differ" in head and "env.sim.cone: trained '(absent)', now 'pyramidal'" in line
+
+
+def test_yaw_rate_sweep_tables_one_row_per_gait_and_band(tmp_path):
+    env = {**os.environ, "STEPS": "60", "EXTRA": "--warmup_steps 5",
+           "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}"}
+    res = subprocess.run(["bash", "benchmarks/yaw_rate_sweep.sh", "checkpoints/Quadruped-MultiGait.pt", str(tmp_path),
+                          "2", "crawl", "0.0,0.5 2.0,3.0"], cwd=ROOT, env=env, capture_output=True, text=True, timeout=600)
+    assert res.returncode == 0, res.stderr
+    rows = [line for line in res.stdout.splitlines() if line.startswith("| crawl |")]
+    assert [r.split(" | ")[1] for r in rows] == ["0.0 - 0.5", "2.0 - 3.0"]
+    for band in ("0.0-0.5", "2.0-3.0"):
+        metrics = json.loads((tmp_path / f"crawl_yaw_{band}.json").read_text())["metrics"]
+        assert 0.0 <= metrics["hamming_distance"] <= 1.0
+        assert f"{metrics['hamming_distance']:.4f}" in rows[band == "2.0-3.0"]
