@@ -726,14 +726,16 @@ def test_object_errors_are_per_step_means_over_the_episode(bimanual_env):
     env = bimanual_env
     cmd = env.command_manager.get("object_pose")
     torch.manual_seed(5)
-    env.reset()
     pos, rot = [], []
-    for _ in range(12):
-        # Each step is measured against the targets it acted on (a reached repose target moves on).
-        target_pos, target_quat = cmd.target_pos.clone(), cmd.target_quat.clone()
-        env.step(2.0 * torch.rand(env.num_envs, env.num_actions) - 1.0)
-        pos.append((cmd.object.pos_w - target_pos).norm(dim=1))
-        rot.append(quat_angle_error(cmd.object.quat_w, target_quat))
+    # Under inference mode, as the evaluation that may have stepped this module's env before.
+    with torch.inference_mode():
+        env.reset()
+        for _ in range(12):
+            # Each step is measured against the targets it acted on (a reached repose target moves on).
+            target_pos, target_quat = cmd.target_pos.clone(), cmd.target_quat.clone()
+            env.step(2.0 * torch.rand(env.num_envs, env.num_actions) - 1.0)
+            pos.append((cmd.object.pos_w - target_pos).norm(dim=1))
+            rot.append(quat_angle_error(cmd.object.quat_w, target_quat))
     assert (env.episode_length_buf == 12).all()                       # no env reset on the way
     metrics = cmd.episode_metrics()
     # The first step of an episode is not measured (the reset state, in a step that resets).
