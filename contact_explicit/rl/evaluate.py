@@ -215,7 +215,8 @@ class Evaluator:
             zeros = torch.zeros(env.num_envs, dtype=f64, device=env.device)
             for name, (wanted, location) in goals.items():
                 term = self.goal_terms[name]
-                ham_e = (wanted != contact).to(f64).mean(dim=1) * valid
+                differs = wanted != contact
+                ham_e = differs.to(f64).mean(dim=1) * valid
                 both = wanted & contact & valid[:, None]
                 err_e = ((location - feet).norm(dim=-1).to(f64) * both).sum(dim=1)
                 count_e = both.sum(dim=1).to(f64)
@@ -243,7 +244,7 @@ class Evaluator:
                     rows = torch.stack([ended, ended * end_pos, ended * end_pos.square(),
                                         ended * end_rot, ended * end_rot.square()])  # (5, num_envs)
                     self._end_sums[name] += rows @ member
-                self._close_commands(name, wanted != contact, valid, done, member)
+                self._close_commands(name, differs, valid, done, member)
                 run = self._ep_run[name]
                 reached = term.goal_reached.to(f64)
                 run[:, :7] += torch.cat([step, reached[None]]).T
