@@ -738,8 +738,8 @@ def test_object_errors_are_per_step_means_over_the_episode(bimanual_env):
             rot.append(quat_angle_error(cmd.object.quat_w, target_quat))
     assert (env.episode_length_buf == 12).all()                       # no env reset on the way
     metrics = cmd.episode_metrics()
-    # The first step of an episode is not measured (the reset state, in a step that resets).
-    pos, rot = torch.stack(pos[1:]), torch.stack(rot[1:])
+    # After env.reset() every step is the policy's and is measured (a reset inside a step is not).
+    pos, rot = torch.stack(pos), torch.stack(rot)
     assert torch.allclose(metrics["object_pos_error"], pos.mean(dim=0), atol=1e-6)
     assert torch.allclose(metrics["object_rot_error"], rot.mean(dim=0), atol=1e-6)
     assert float(pos.std(dim=0).max()) > 1e-4                         # the arms moved the object

@@ -64,6 +64,27 @@ def test_time_out_is_a_truncation(velocity_env):
     assert extras["time_outs"].tolist() == [False, True, True, True]
 
 
+def test_command_metrics_measure_every_step_the_policy_acted_in(velocity_env):
+    env = velocity_env
+    cmd = env.command_manager.get("base_velocity")
+    torch.manual_seed(2)
+    errors = []
+    env.reset()
+    for step in range(6):
+        command = cmd.command[:, :2].clone()                  # what the policy acts on in this step
+        if step == 3:
+            env.episode_length_buf[0] = env.max_episode_length - 1   # env 0 times out and resets here
+        env.step(0.5 * torch.randn(4, 12))
+        errors.append((command - env.robot.root_lin_vel_b[:, :2]).norm(dim=1))
+    errors = torch.stack(errors)
+    metrics = cmd.episode_metrics()
+    # The first step after env.reset() is measured; env 0's reset step (its reset state, which no
+    # action produced) is not, so its new episode has steps 4 and 5.
+    assert cmd._steps.tolist() == [2.0, 6.0, 6.0, 6.0]
+    assert metrics["error_vel_xy"][1:].tolist() == pytest.approx(errors[:, 1:].mean(dim=0).tolist(), abs=1e-6)
+    assert float(metrics["error_vel_xy"][0]) == pytest.approx(float(errors[4:, 0].mean()), abs=1e-6)
+
+
 def test_startup_randomisation_gives_each_world_its_own_friction(velocity_env):
     env = velocity_env
     mu = env.sim.model_fields["geom_friction"][:, env.robot.ee_geom_ids, 0]

@@ -27,7 +27,8 @@ from contact_explicit.utils.config import ConfigError
 
 
 def fake_env(n=3):
-    return SimpleNamespace(num_envs=n, device="cpu", value=torch.zeros(n), flag=torch.zeros(n, dtype=torch.bool))
+    return SimpleNamespace(num_envs=n, device="cpu", value=torch.zeros(n), flag=torch.zeros(n, dtype=torch.bool),
+                           episode_length_buf=torch.zeros(n, dtype=torch.long))
 
 
 def reward_a(env):

@@ -21,8 +21,9 @@ class CommandTerm(ManagerTerm):
 
     ``time_left`` (num_envs,) counts down every step; where it runs out the command is
     resampled and the timer redrawn from ``resampling_time_range``. ``metrics`` holds
-    per-environment running values (num_envs,) summed over the episode and logged at its end
-    as per-step means.
+    per-environment running values (num_envs,) summed over the measured steps of the episode and
+    logged at its end as per-step means; a step is measured when the env acted in it (see
+    :meth:`_measure_step`).
     """
 
     cfg: CommandTermCfg
@@ -32,6 +33,9 @@ class CommandTerm(ManagerTerm):
         self.time_left = torch.zeros(self.num_envs, device=self.device)
         self.metrics: dict[str, torch.Tensor] = {}
         self._steps = torch.zeros(self.num_envs, device=self.device)
+        """Measured steps of the running episode, (num_envs,)."""
+        self._acted = torch.zeros(self.num_envs, dtype=torch.bool, device=self.device)
+        """Whether this step is measured, (num_envs,) bool (set by :meth:`_measure_step`)."""
 
     @property
     def command(self) -> torch.Tensor:
@@ -42,8 +46,18 @@ class CommandTerm(ManagerTerm):
         """Draw new commands where ``env_mask`` (num_envs,) is set; leave the others unchanged."""
         raise NotImplementedError
 
+    def _measure_step(self) -> torch.Tensor:
+        """Mark and count the envs whose metrics this step measures, (num_envs,) bool.
+
+        An env reset inside this step stands at its reset state, which no action of the policy
+        produced: it is left out once. After a reset outside the step (``env.reset()``) the first
+        step is the policy's and counts."""
+        self._acted.copy_(self.env.episode_length_buf > 0)
+        self._steps += self._acted
+        return self._acted
+
     def _update_metrics(self) -> None:
-        """Accumulate per-step tracking metrics into :attr:`metrics`."""
+        """Accumulate per-step tracking metrics into :attr:`metrics`, where :attr:`_acted`."""
 
     def _update(self, dt: float) -> None:
         """Per-step update of command state that is not a resampling (e.g. heading control)."""
@@ -59,8 +73,8 @@ class CommandTerm(ManagerTerm):
         masked_assign_(self.time_left, env_mask, sample_uniform(lo, hi, self.num_envs, self.device))
 
     def compute(self, dt: float) -> None:
+        self._measure_step()
         self._update_metrics()
-        self._steps += 1
         self.time_left.sub_(dt)
         expired = self.time_left <= 0.0
         self._draw_time(expired)
@@ -75,7 +89,7 @@ class CommandTerm(ManagerTerm):
         self._resample(env_mask)
 
     def episode_metrics(self) -> dict[str, torch.Tensor]:
-        """Per-step mean of each metric over the running episode, (num_envs,) each."""
+        """Per-step mean of each metric over the measured steps of the running episode, (num_envs,) each."""
         steps = self._steps.clamp(min=1)
         return {k: v / steps for k, v in self.metrics.items()}
 

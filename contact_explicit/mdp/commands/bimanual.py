@@ -331,12 +331,11 @@ class BimanualObjectCommand(ContactGoalBase):
     def compute(self, dt: float) -> None:
         p = self.params
         pos_err, rot_err = self.pos_error, self.rot_error
+        acted = self._measure_step()
         self._update_metrics()
         # The object's errors join the contact metrics here, computed once for both and the goal rule.
-        acted = (self._steps > 0).float()
         self.metrics["object_pos_error"] += pos_err * acted
         self.metrics["object_rot_error"] += rot_err * acted
-        self._steps += 1
         pose_ok = (pos_err < p.pos_threshold) & (rot_err < p.rot_threshold)
         is_repose = self.task == 0
         holding = self.indicator.all(dim=1)
@@ -405,7 +404,7 @@ class BimanualObjectCommand(ContactGoalBase):
 
     def episode_metrics(self) -> dict[str, torch.Tensor]:
         out = super().episode_metrics()
-        steps = (self._steps - 1).clamp(min=1)
+        steps = self._steps.clamp(min=1)
         out["object_pos_error"] = self.metrics["object_pos_error"] / steps
         out["object_rot_error"] = self.metrics["object_rot_error"] / steps
         out["pose_goals_reached"] = self.metrics["pose_goals_reached"].clone()

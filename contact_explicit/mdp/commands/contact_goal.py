@@ -166,8 +166,7 @@ class ContactGoalBase(CommandTerm):
     def _update_metrics(self) -> None:
         robot = self.env.robot
         contact = robot.ee_contact
-        # An environment reset in this step acted on its previous episode's goals: skip it once.
-        acted = self._steps > 0
+        acted = self._acted
         both = self.indicator & contact & acted[:, None]
         err = (self.location - robot.ee_pos_w).norm(dim=-1)
         self.metrics["contact_location_error"] += (err * both).sum(dim=1)
@@ -175,7 +174,7 @@ class ContactGoalBase(CommandTerm):
         self.metrics["hamming_distance"] += (self.indicator != contact).float().mean(dim=1) * acted
 
     def episode_metrics(self) -> dict[str, torch.Tensor]:
-        steps = (self._steps - 1).clamp(min=1)   # the first step of an episode is not measured
+        steps = self._steps.clamp(min=1)
         return {
             "contact_location_error": self.metrics["contact_location_error"] / self._loc_count.clamp(min=1),
             "hamming_distance": self.metrics["hamming_distance"] / steps,
@@ -366,8 +365,8 @@ class ContactGoalCommand(ContactGoalBase):
     def compute(self, dt: float) -> None:
         p = self.params
         robot = self.env.robot
+        self._measure_step()
         self._update_metrics()
-        self._steps += 1
         self.time_left_contact.sub_(dt)
         due = self.time_left_contact <= 0.0
         ok = due.clone()

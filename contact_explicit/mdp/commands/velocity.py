@@ -47,6 +47,6 @@ class UniformVelocityCommand(CommandTerm):
         masked_assign_(self.vel_command, env_mask[:, None], new * (~standing)[:, None])
 
     def _update_metrics(self) -> None:
-        robot = self.env.robot
-        self.metrics["error_vel_xy"] += (self.vel_command[:, :2] - robot.root_lin_vel_b[:, :2]).norm(dim=1)
-        self.metrics["error_vel_yaw"] += (self.vel_command[:, 2] - robot.root_ang_vel_b[:, 2]).abs()
+        robot, acted = self.env.robot, self._acted
+        self.metrics["error_vel_xy"] += (self.vel_command[:, :2] - robot.root_lin_vel_b[:, :2]).norm(dim=1) * acted
+        self.metrics["error_vel_yaw"] += (self.vel_command[:, 2] - robot.root_ang_vel_b[:, 2]).abs() * acted
