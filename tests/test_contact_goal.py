@@ -419,6 +419,34 @@ def test_plan_tracking_profile_counts_deviation_by_step_of_the_command():
     assert torch.allclose(share, torch.tensor([4, 3, 4]) / 11)
 
 
+def test_swing_profile_tells_taps_from_landings_and_late_lift_offs():
+    from plan_tracking import SwingProfile
+
+    prof = SwingProfile(num_envs=2, num_ee=2, settle=2)
+    T, F = True, False
+    wanted = torch.tensor([[F, T], [F, T]])   # foot 0 swings, foot 1 stands (never counted)
+    no = torch.tensor([F, F])
+
+    def step(c0, c1, advanced=no, reset=no):   # contact of foot 0 in env 0 and env 1; foot 1 down
+        prof.update(wanted, torch.tensor([[c0, T], [c1, T]]), advanced=advanced, reset=reset)
+
+    # env 0: still down at step 0, up, touches at step 2, up again at 3, switch at 4 in the air (a tap).
+    # env 1: up until it lands at step 3 and stays down through the switch at 4.
+    for c0, c1 in [(T, F), (F, F), (T, F), (F, T)]:
+        step(c0, c1)
+    step(F, T, advanced=torch.tensor([T, T]))
+    # Next commands: env 0 is reset with its foot down (dropped); env 1 lifts only at step 2, the
+    # settle step (a late lift-off, no touch-down), and switches at 3.
+    step(T, T, reset=torch.tensor([T, F]))
+    step(F, T)
+    step(F, F)
+    step(F, F, advanced=torch.tensor([F, T]))
+    r = prof.result()
+    assert r["swing_commands"] == 3
+    assert r["touched"] == pytest.approx(2 / 3) and r["tapped"] == pytest.approx(1 / 3)
+    assert r["down_at_switch"] == pytest.approx(1 / 3) and r["late_lift"] == pytest.approx(2 / 3)
+
+
 def test_command_deviation_counts_a_foot_wrong_for_half_of_a_command_or_more():
     from contact_explicit.rl.evaluate import count_command_deviations
 
