@@ -207,6 +207,44 @@ def test_goals_advance_only_when_contact_and_base_rule_hold(gait_env):
     assert g.metrics["goals_reached"][1:].eq(1).all()
 
 
+def test_advance_without_swing_check_lets_an_early_landing_switch(gait_env):
+    env = gait_env
+    g = env.command_manager.get("contact_goal")
+    env.reset()
+    for _ in range(25):                                # settle standing
+        env.step(torch.zeros(env.num_envs, env.num_actions))
+    assert env.robot.ee_contact.all()
+
+    def switches(swing_up: bool, indicator: list[bool]) -> bool:
+        g.params.advance_swing_up = swing_up
+        g.time_left_contact.fill_(0.01)
+        g.indicator[:] = torch.tensor(indicator)
+        g.location[..., :2] = env.robot.root_pos_w[:, None, :2]   # base right over the footholds
+        row = g.row.clone()
+        env.command_manager.compute(env.step_dt)
+        return bool((g.row == row + 1).all())
+
+    try:
+        # Two feet wanted up but down (landed early): only the rule without the swing check switches.
+        assert not switches(True, [True, False, False, True])
+        assert switches(False, [True, False, False, True])
+        # Every foot wanted down and down: both switch.
+        assert switches(True, [True] * 4) and switches(False, [True] * 4)
+        # Lifted off the ground (one physics step in the air), two feet wanted down hold the rule back.
+        g.params.advance_swing_up = False
+        env.robot.sim.qpos[:, 2] += 0.2
+        g.time_left_contact.fill_(0.01)
+        g.indicator[:] = torch.tensor([True, False, False, True])
+        g.location[..., :2] = env.robot.root_pos_w[:, None, :2]
+        row = g.row.clone()
+        _, _, dones, _ = env.step(torch.zeros(env.num_envs, env.num_actions))
+        assert not dones.any() and not env.robot.ee_contact.any()
+        assert (g.row == row).all()
+    finally:
+        g.params.advance_swing_up = True
+        env.reset()
+
+
 # Equal thigh angles front and rear put all four feet at one height below the base.
 LEVEL_POSE = [0.1, 0.9, -1.5, -0.1, 0.9, -1.5, 0.1, 0.9, -1.5, -0.1, 0.9, -1.5]
 

@@ -107,9 +107,12 @@ class ContactGoalBase(CommandTerm):
                         ("contact_location_error", "hamming_distance", "goals_reached")}
         self._loc_count = torch.zeros(N, device=dev)
 
-    def _contacts_match_plan(self) -> torch.Tensor:
-        """Whether every end-effector's actual contact equals I_1, (num_envs,) bool."""
-        return (self.env.robot.ee_contact == self.indicator).all(dim=1)
+    def _contacts_match_plan(self, swing_up: bool = True) -> torch.Tensor:
+        """Whether every end-effector's actual contact equals I_1, (num_envs,) bool; with
+        ``swing_up`` False only those wanted down (I_1 = 1) are checked."""
+        contact = self.env.robot.ee_contact
+        match = contact == self.indicator if swing_up else contact | ~self.indicator
+        return match.all(dim=1)
 
     def _advance(self, due: torch.Tensor, ok: torch.Tensor, dt: float, max_overdue_s: float,
                  has_goal: torch.Tensor | None = None) -> torch.Tensor:
@@ -241,6 +244,10 @@ class ContactGoalCommand(ContactGoalBase):
         """Draw a new gait when the resampling timer fires (switching gaits inside an episode)."""
         advance_requires_contact: bool = True
         """Advance only when every end-effector's actual contact equals I_1."""
+        advance_swing_up: bool = True
+        """With ``advance_requires_contact``, also ask the feet with I_1 = 0 to be up at the switch
+        (the paper's rule as read here); False checks only the feet meant to be down, so a swing
+        foot that landed early in the reach window holds no switch back (docs/results.md, 23rd session)."""
         progress_threshold: float | None = 0.3
         """Advance only when the base (on the ground) is within this distance of the footholds' centre (m)."""
         max_overdue_s: float = 1.0
@@ -371,7 +378,7 @@ class ContactGoalCommand(ContactGoalBase):
         due = self.time_left_contact <= 0.0
         ok = due.clone()
         if p.advance_requires_contact:
-            ok &= self._contacts_match_plan()
+            ok &= self._contacts_match_plan(swing_up=p.advance_swing_up)
         if p.progress_threshold is not None:
             centre = self.location[..., :2].mean(dim=1)
             ok &= (robot.root_pos_w[:, :2] - centre).norm(dim=1) < p.progress_threshold
