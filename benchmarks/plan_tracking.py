@@ -23,15 +23,27 @@ import torch
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 
-class CommandStepProfile:
+class CommandClock:
+    """Steps taken so far under each env's current contact command (step 0: the first env step
+    under it), for the profiles below."""
+
+    def __init__(self, num_envs: int, device: str | torch.device = "cpu"):
+        self.step = torch.zeros(num_envs, dtype=torch.long, device=device)
+        """(num_envs,) long."""
+
+    def _tick(self, advanced: torch.Tensor, reset: torch.Tensor) -> None:
+        """After a step: a command that moved on, or an env reset, starts again at 0."""
+        self.step = torch.where(advanced | reset, torch.zeros_like(self.step), self.step + 1)
+
+
+class CommandStepProfile(CommandClock):
     """Contact-plan deviation (share of end-effectors whose contact differs from I_1) by step of
     the contact command: step 0 is the first env step taken under a command, steps from
     ``max_step`` on are pooled."""
 
     def __init__(self, num_envs: int, max_step: int = 30, device: str | torch.device = "cpu"):
+        super().__init__(num_envs, device)
         self.max_step = max_step
-        self.step = torch.zeros(num_envs, dtype=torch.long, device=device)
-        """Steps taken so far under each env's current command, (num_envs,)."""
         self.deviation_sum = torch.zeros(max_step + 1, device=device)
         self.count = torch.zeros(max_step + 1, device=device)
 
@@ -43,14 +55,14 @@ class CommandStepProfile:
         k = self.step.clamp(max=self.max_step)[live]
         self.deviation_sum.index_add_(0, k, (wanted != contact).float().mean(dim=1)[live])
         self.count.index_add_(0, k, torch.ones_like(k, dtype=torch.float))
-        self.step = torch.where(advanced | reset, torch.zeros_like(self.step), self.step + 1)
+        self._tick(advanced, reset)
 
     def result(self) -> tuple[torch.Tensor, torch.Tensor]:
         """Mean deviation per step and each step's share of all counted steps, (max_step + 1,) each."""
         return self.deviation_sum / self.count.clamp(min=1), self.count / self.count.sum().clamp(min=1)
 
 
-class SwingProfile:
+class SwingProfile(CommandClock):
     """What each foot does over a swing command (I_1 = 0), counted over the swing commands that
     ended with the plan moving on (a command cut by a reset is dropped).
 
@@ -62,9 +74,8 @@ class SwingProfile:
     KINDS = ("touched", "tapped", "down_at_switch", "late_lift")
 
     def __init__(self, num_envs: int, num_ee: int, settle: int = 2, device: str | torch.device = "cpu"):
+        super().__init__(num_envs, device)
         self.settle = settle
-        self.step = torch.zeros(num_envs, dtype=torch.long, device=device)
-        """Steps taken so far under each env's current command, (num_envs,)."""
         self.flags = {k: torch.zeros(num_envs, num_ee, dtype=torch.bool, device=device)
                       for k in ("touched", "tapped", "late_lift")}
         """Per env and foot, what the current command has seen so far, (num_envs, num_ee) bool each."""
@@ -87,7 +98,7 @@ class SwingProfile:
         restart = (advanced | reset)[:, None]
         for v in f.values():
             v &= ~restart
-        self.step = torch.where(advanced | reset, torch.zeros_like(self.step), self.step + 1)
+        self._tick(advanced, reset)
 
     def result(self) -> dict[str, float]:
         """Share of the counted swing commands (per foot) of each kind, and their number."""
