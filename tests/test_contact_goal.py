@@ -314,12 +314,17 @@ def test_foothold_heights_follow_the_terrain():
     assert torch.allclose(p[0, :, 2], torch.tensor([0.022, 0.122]))
 
 
+def _multigait_env(seed: int, num_envs: int, *overrides: str):
+    """A small CPU Quadruped-MultiGait env, seeded, and its contact-goal command."""
+    torch.manual_seed(seed)
+    env = make_env(small_task("Quadruped-MultiGait", num_envs, overrides), device="cpu", verbose=False)
+    return env, env.command_manager.get("contact_goal")
+
+
 def test_evaluation_reports_each_gait():
     from contact_explicit.rl.evaluate import evaluate
 
-    torch.manual_seed(5)
-    env = make_env(small_task("Quadruped-MultiGait", 6), device="cpu", verbose=False)
-    g = env.command_manager.get("contact_goal")
+    env, g = _multigait_env(5, 6)
     g.gait.copy_(torch.tensor([0, 0, 1, 2, 3, 4]))   # trot twice, then pace, bound, jump, crawl
     warmup, steps = 26, 34
     ham = torch.zeros(6, dtype=torch.float64)
@@ -346,9 +351,7 @@ def test_evaluation_reports_each_gait():
 def test_evaluation_per_episode_mean_and_standard_error():
     from contact_explicit.rl.evaluate import evaluate
 
-    torch.manual_seed(6)
-    env = make_env(small_task("Quadruped-MultiGait", 4, ("env.episode_length_s=0.7",)), device="cpu", verbose=False)
-    g = env.command_manager.get("contact_goal")
+    env, g = _multigait_env(6, 4, "env.episode_length_s=0.7")
     run_ham = torch.zeros(4, dtype=torch.float64)
     run_n = torch.zeros(4, dtype=torch.float64)
     episodes: list[float] = []
@@ -380,12 +383,8 @@ def test_evaluation_per_episode_mean_and_standard_error():
 def test_evaluation_longest_streak_of_goals_in_a_row():
     from contact_explicit.rl.evaluate import evaluate
 
-    torch.manual_seed(7)
     # Plans given up after 0.04 s overdue: flailing feet both reach and miss goals in 1.2 s episodes.
-    env = make_env(small_task("Quadruped-MultiGait", 4, ("env.episode_length_s=1.2",
-                                                         "env.commands.contact_goal.params.max_overdue_s=0.04")),
-                   device="cpu", verbose=False)
-    g = env.command_manager.get("contact_goal")
+    env, g = _multigait_env(7, 4, "env.episode_length_s=1.2", "env.commands.contact_goal.params.max_overdue_s=0.04")
     streak, longest, goals = torch.zeros(4), torch.zeros(4), torch.zeros(4)
     episodes: list[tuple[float, float]] = []   # (longest streak, goals) per ended episode
 
@@ -517,12 +516,9 @@ def test_command_deviation_counts_a_foot_wrong_for_half_of_a_command_or_more():
 def test_evaluation_per_command_deviation_per_gait():
     from contact_explicit.rl.evaluate import evaluate
 
-    torch.manual_seed(8)
     # 5-step commands given up after 0.04 s overdue: flailing feet close many commands quickly.
-    env = make_env(small_task("Quadruped-MultiGait", 5, ("env.commands.contact_goal.params.command_duration=[0.1,0.1]",
-                                                         "env.commands.contact_goal.params.max_overdue_s=0.04")),
-                   device="cpu", verbose=False)
-    g = env.command_manager.get("contact_goal")
+    env, g = _multigait_env(8, 5, "env.commands.contact_goal.params.command_duration=[0.1,0.1]",
+                            "env.commands.contact_goal.params.max_overdue_s=0.04")
     g.gait.copy_(torch.arange(5))                    # trot, pace, bound, jump, crawl
     E = env.robot.num_ee
     run = [{"wrong": [0] * E, "n": 0, "fresh": False} for _ in range(5)]
