@@ -137,6 +137,7 @@ def test_repose_goal_advances_within_threshold(bimanual_env):
     env = bimanual_env
     env.reset()
     cmd = env.command_manager.get("object_pose")
+    cmd.set_range_scale(1.0)                           # targets from the full ranges, all different
     cmd.task.fill_(0)                                  # repose everywhere
     cmd.row.fill_(1)                                   # holding
     cmd._refresh()
@@ -144,9 +145,12 @@ def test_repose_goal_advances_within_threshold(bimanual_env):
     cmd.target_pos.copy_(obj.pos_w)
     cmd.target_quat.copy_(obj.quat_w)
     cmd.target_pos[0, 2] += 0.2                        # env 0 is far from its target
-    # Both hands touch the box, except in env 3 (one hand off): there the box is not held.
+    # Both hands touch the box, except in env 3 (one hand off): there the box is not held. The box
+    # is in the air, except in env 2 (still on the table): there it is not lifted.
     found = env.sim.sensordata[:, env.robot._ee_found].clone()
     env.sim.sensordata[:, env.robot._ee_found] = torch.tensor([[1.0, 1.0]] * 3 + [[1.0, 0.0]])
+    support = env.sim.sensordata[:, obj._support_adr].clone()
+    env.sim.sensordata[:, obj._support_adr] = torch.tensor([0.0, 0.0, 4.0, 0.0])
     # Mid-command (a second left) nothing is reached: a goal is judged as a hold command ends.
     cmd.time_left_contact.fill_(1.0)
     env.command_manager.compute(env.step_dt)
@@ -154,10 +158,10 @@ def test_repose_goal_advances_within_threshold(bimanual_env):
     nxt = cmd.next_target_pos.clone()
     cmd.time_left_contact.fill_(0.0)
     env.command_manager.compute(env.step_dt)
-    assert cmd.goal_reached.tolist() == [0.0, 1.0, 1.0, 0.0]
-    assert torch.equal(cmd.target_pos[1:3], nxt[1:3])  # the next target became current
-    assert not torch.equal(cmd.next_target_pos[1:3], nxt[1:3])
-    assert torch.equal(cmd.target_pos[3], obj.pos_w[3]) # env 3 keeps its target
+    assert cmd.goal_reached.tolist() == [0.0, 1.0, 0.0, 0.0]
+    assert torch.equal(cmd.target_pos[1], nxt[1])      # the next target became current
+    assert not torch.equal(cmd.next_target_pos[1], nxt[1])
+    assert torch.equal(cmd.target_pos[2:], obj.pos_w[2:])  # envs 2 and 3 keep theirs
     # With goals judged at once, the same pose counts mid-command.
     cmd.params.repose_goal_per_command = False
     try:
@@ -165,10 +169,18 @@ def test_repose_goal_advances_within_threshold(bimanual_env):
         cmd.target_quat.copy_(obj.quat_w)
         cmd.time_left_contact.fill_(1.0)
         env.command_manager.compute(env.step_dt)
+        assert cmd.goal_reached.tolist() == [1.0, 1.0, 0.0, 0.0]
+        # Without the lift condition the box standing on the table counts too.
+        cmd.params.goal_requires_lift = False
+        cmd.target_pos.copy_(obj.pos_w)
+        cmd.target_quat.copy_(obj.quat_w)
+        env.command_manager.compute(env.step_dt)
         assert cmd.goal_reached.tolist() == [1.0, 1.0, 1.0, 0.0]
     finally:
         cmd.params.repose_goal_per_command = True
+        cmd.params.goal_requires_lift = True
         env.sim.sensordata[:, env.robot._ee_found] = found
+        env.sim.sensordata[:, obj._support_adr] = support
 
 
 def test_reorient_turns_by_the_angle_per_hold_from_the_objects_heading(bimanual_env):
@@ -303,6 +315,28 @@ def test_shapes_yaw_symmetry():
     assert ObjectCfg(shape="cuboid", size=[0.3, 0.2, 0.23]).yaw_symmetry == pytest.approx(math.pi)
     assert ObjectCfg(shape="cylinder", size=[0.1, 0.2]).yaw_symmetry == 0.0
     assert ObjectCfg(shape="sphere", size=[0.1]).yaw_symmetry == 0.0
+
+
+def test_object_support_sensor_on_known_scenes(bimanual_env):
+    """World 0's box rests on the table, world 1's hangs 10 cm above it, world 2's lies on the floor
+    beside the table, world 3's starts 5 mm above the top (it falls 2 mm in the step); plain
+    MuJoCo on the same model and states gives the answer too."""
+    env = bimanual_env
+    env.reset()
+    obj = env.objects["object"]
+    q, rest = obj._q, obj.default_pos
+    obj.sim.qvel[:, obj._v:obj._v + 6] = 0.0
+    obj.sim.qpos[1, q + 2] = float(rest[2]) + 0.10
+    obj.sim.qpos[2, q:q + 3] = torch.tensor([float(rest[0]), 0.8, obj.cfg.half_height - 0.001])
+    obj.sim.qpos[3, q + 2] = float(rest[2]) + 0.005
+    env.sim.step()                                     # contact sensors are computed in a step (0.02 s)
+    assert obj.supported.tolist() == [True, False, True, False]
+    m, d = env.scene.model, mujoco.MjData(env.scene.model)
+    adr = obj._support_adr
+    for w, expected in enumerate([True, False, True, False]):
+        d.qpos[:] = env.sim.qpos[w].numpy()
+        mujoco.mj_forward(m, d)
+        assert (d.sensordata[adr] > 0) == expected, w
 
 
 def test_object_drop_terminates(bimanual_env):
@@ -726,20 +760,25 @@ def test_object_errors_are_per_step_means_over_the_episode(bimanual_env):
     env = bimanual_env
     cmd = env.command_manager.get("object_pose")
     torch.manual_seed(5)
-    pos, rot = [], []
+    pos, rot, air = [], [], []
     # Under inference mode, as the evaluation that may have stepped this module's env before.
     with torch.inference_mode():
         env.reset()
-        for _ in range(12):
+        for k in range(12):
             # Each step is measured against the targets it acted on (a reached repose target moves on).
             target_pos, target_quat = cmd.target_pos.clone(), cmd.target_quat.clone()
+            if k == 6:   # env 1's box is thrown up, off the table, for the rest of the episode
+                cmd.object.sim.qvel[1, cmd.object._v + 2] = 3.0
             env.step(2.0 * torch.rand(env.num_envs, env.num_actions) - 1.0)
             pos.append((cmd.object.pos_w - target_pos).norm(dim=1))
             rot.append(quat_angle_error(cmd.object.quat_w, target_quat))
+            air.append((~cmd.object.supported).float())
     assert (env.episode_length_buf == 12).all()                       # no env reset on the way
     metrics = cmd.episode_metrics()
     # After env.reset() every step is the policy's and is measured (a reset inside a step is not).
     pos, rot = torch.stack(pos), torch.stack(rot)
     assert torch.allclose(metrics["object_pos_error"], pos.mean(dim=0), atol=1e-6)
     assert torch.allclose(metrics["object_rot_error"], rot.mean(dim=0), atol=1e-6)
+    air = torch.stack(air).mean(dim=0)
+    assert torch.allclose(metrics["object_in_air"], air) and air[1] == 0.5 and air[0] == 0.0
     assert float(pos.std(dim=0).max()) > 1e-4                         # the arms moved the object

@@ -53,6 +53,10 @@ env:
         reorient_angle: 0.785398
         pos_threshold: 0.05
         rot_threshold: 0.2
+        # A repose goal needs the box off the table: rocked onto an edge between the hands it comes
+        # within 0.05 m of the curriculum's first target (5 cm up) while standing on the table, and
+        # policies learnt to collect the goal bonus that way instead of lifting (twentieth session).
+        goal_requires_lift: true
         max_overdue_s: 2.0
 
   observations:

@@ -27,6 +27,10 @@ SHAPES = {
     "sphere": (1, "radius (m)"),
 }
 
+#: Name of the contact sensor group (``sim.scene.build_scene``) that tells, per free object,
+#: whether it touches the world (table, terrain): an object held in the air touches only the robot.
+OBJECT_SUPPORT_SENSOR = "object_support"
+
 
 @dataclass
 class ObjectCfg:
@@ -179,6 +183,8 @@ class RigidObject:
         self._q = int(mjm.jnt_qposadr[jid])
         self._v = int(mjm.jnt_dofadr[jid])
         self.geom_id = mujoco.mj_name2id(mjm, mujoco.mjtObj.mjOBJ_GEOM, name)
+        sid = mujoco.mj_name2id(mjm, mujoco.mjtObj.mjOBJ_SENSOR, f"{OBJECT_SUPPORT_SENSOR}/{name}")
+        self._support_adr = int(mjm.sensor_adr[sid])
         self.default_pos = torch.tensor(cfg.pos, dtype=torch.float32, device=sim.device)
         self.default_quat = torch.tensor([1.0, 0.0, 0.0, 0.0], device=sim.device)
         self.size_padded = torch.tensor((list(cfg.size) + [0.0, 0.0])[:3], dtype=torch.float32, device=sim.device)
@@ -203,6 +209,12 @@ class RigidObject:
     def ang_vel_b(self) -> torch.Tensor:
         """Angular velocity, object frame, (num_envs, 3)."""
         return self.sim.qvel[:, self._v + 3:self._v + 6]
+
+    @property
+    def supported(self) -> torch.Tensor:
+        """Whether the object touches the world (table, terrain) rather than only the robot or
+        nothing, (num_envs,) bool; False while it is held in the air."""
+        return self.sim.sensordata[:, self._support_adr] > 0
 
     def write_state(self, mask: torch.Tensor, pos: torch.Tensor, quat: torch.Tensor) -> None:
         """Place the object at rest at (pos, quat) where ``mask`` (num_envs,) is set."""

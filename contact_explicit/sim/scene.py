@@ -9,7 +9,7 @@ import mujoco
 import torch
 
 from contact_explicit.robots.robot_cfg import INTEGRATORS, RobotCfg, load_robot_cfg
-from contact_explicit.sim.objects import ObjectCfg, TableCfg, add_object, add_table
+from contact_explicit.sim.objects import OBJECT_SUPPORT_SENSOR, ObjectCfg, TableCfg, add_object, add_table
 from contact_explicit.utils.config import ConfigError
 
 
@@ -227,6 +227,11 @@ def build_scene(cfg: SceneCfg) -> Scene:
         _add_contact_sensor(spec, f"{EE_SENSOR}/{ee.name}", mujoco.mjtObj.mjOBJ_GEOM, ee.geom, force=True,
                             partner=cfg.ee_contact_with)
     groups[EE_SENSOR] = ([ee.name for ee in robot.end_effectors], True)
+    for name in cfg.objects:   # the object's geom against every world geom (table, terrain, boxes)
+        _add_contact_sensor(spec, f"{OBJECT_SUPPORT_SENSOR}/{name}", mujoco.mjtObj.mjOBJ_GEOM, name, force=False,
+                            partner="world")
+    if cfg.objects:
+        groups[OBJECT_SUPPORT_SENSOR] = (list(cfg.objects), False)
 
     body_names = [b.name for b in spec.bodies if b.name and b.name != "world"]
     for group, sensor in cfg.contact_sensors.items():

@@ -117,6 +117,10 @@ class BimanualObjectCommand(ContactGoalBase):
         whenever the object is within them; a target met as it becomes current then counts at once,
         and with targets close together (a curriculum's narrow first ranges) the bonus is paid step
         after step while the box is held still, then vanishes as the ranges widen."""
+        goal_requires_lift: bool | None = None
+        """A repose goal counts only while the object touches nothing of the world (table, terrain):
+        a box rocked onto an edge between the hands comes within 0.05 m of a target 5 cm above its
+        rest pose while standing on the table. None or False: no such condition (as before)."""
         max_overdue_s: float = 2.0
         """A contact command overdue this long advances anyway (no bonus)."""
 
@@ -197,6 +201,7 @@ class BimanualObjectCommand(ContactGoalBase):
         """Object rotation error the goal ended with (rad), (num_envs,); valid where ``goal_ended``."""
         self.metrics.update({"object_pos_error": torch.zeros(N, device=dev),
                              "object_rot_error": torch.zeros(N, device=dev),
+                             "object_in_air": torch.zeros(N, device=dev),
                              "pose_goals_reached": torch.zeros(N, device=dev)})
 
     # Targets -------------------------------------------------------------------------------
@@ -336,6 +341,7 @@ class BimanualObjectCommand(ContactGoalBase):
         # The object's errors join the contact metrics here, computed once for both and the goal rule.
         self.metrics["object_pos_error"] += pos_err * acted
         self.metrics["object_rot_error"] += rot_err * acted
+        self.metrics["object_in_air"] += (~self.object.supported).float() * acted
         pose_ok = (pos_err < p.pos_threshold) & (rot_err < p.rot_threshold)
         is_repose = self.task == 0
         holding = self.indicator.all(dim=1)
@@ -354,6 +360,8 @@ class BimanualObjectCommand(ContactGoalBase):
         # Pose goals: repose when reached (at a command's end, or at once); reorient when its hold
         # command ends.
         held = holding & contact_ok if p.goal_requires_contact else holding
+        if p.goal_requires_lift:
+            held = held & ~self.object.supported
         repose_reached = pose_ok & held & ok if p.repose_goal_per_command else pose_ok & held
         reached = torch.where(is_repose, repose_reached, ok & holding)
         self.goal_reached.copy_(reached.float())
@@ -407,6 +415,8 @@ class BimanualObjectCommand(ContactGoalBase):
         steps = self._steps.clamp(min=1)
         out["object_pos_error"] = self.metrics["object_pos_error"] / steps
         out["object_rot_error"] = self.metrics["object_rot_error"] / steps
+        # Share of the steps with the object off the table (held up, or falling).
+        out["object_in_air"] = self.metrics["object_in_air"] / steps
         out["pose_goals_reached"] = self.metrics["pose_goals_reached"].clone()
         return out
 
