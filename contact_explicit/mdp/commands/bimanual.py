@@ -341,7 +341,8 @@ class BimanualObjectCommand(ContactGoalBase):
         # The object's errors join the contact metrics here, computed once for both and the goal rule.
         self.metrics["object_pos_error"] += pos_err * acted
         self.metrics["object_rot_error"] += rot_err * acted
-        self.metrics["object_in_air"] += (~self.object.supported).float() * acted
+        in_air = ~self.object.supported
+        self.metrics["object_in_air"] += in_air.float() * acted
         pose_ok = (pos_err < p.pos_threshold) & (rot_err < p.rot_threshold)
         is_repose = self.task == 0
         holding = self.indicator.all(dim=1)
@@ -361,7 +362,7 @@ class BimanualObjectCommand(ContactGoalBase):
         # command ends.
         held = holding & contact_ok if p.goal_requires_contact else holding
         if p.goal_requires_lift:
-            held = held & ~self.object.supported
+            held = held & in_air
         repose_reached = pose_ok & held & ok if p.repose_goal_per_command else pose_ok & held
         reached = torch.where(is_repose, repose_reached, ok & holding)
         self.goal_reached.copy_(reached.float())
