@@ -113,7 +113,10 @@ def train(task, args) -> int:
         runner.current_learning_iteration += 1
         print(f"resumed from {resume_from} at iteration {runner.current_learning_iteration}")
         if runner.loaded_infos.get("slim"):
-            print(f"note: '{resume_from}' is a slim checkpoint (no optimizer state): the optimizer starts afresh")
+            recorded = runner.loaded_infos.get("learning_rate") is not None
+            print(f"note: '{resume_from}' is a slim checkpoint (no optimizer state): the optimizer starts afresh "
+                  f"at learning rate {runner.alg.learning_rate:.2e} "
+                  f"({'the one it was saved with' if recorded else 'the config value: the checkpoint records none'})")
     elif args.init_from:
         infos = runner.init_from(args.init_from)
         print(f"initialised from {args.init_from} (trained for {infos.get('task', 'an unnamed task')}): "

@@ -140,14 +140,24 @@ def test_slim_checkpoint_plays_and_resumes(trained_run, tmp_path, capsys):
     from contact_explicit.rl.runner import save_slim_checkpoint
 
     _, run = trained_run
-    slim = save_slim_checkpoint(run / "model_1.pt", tmp_path / "slim.pt")
+    # The run's adaptive schedule had moved the rate to 3.7e-4 (the config starts at 1e-3).
+    full = torch.load(run / "model_1.pt", weights_only=False)
+    for group in full["optimizer_state_dict"]["param_groups"]:
+        group["lr"] = 3.7e-4
+    torch.save(full, tmp_path / "full.pt")
+    slim = save_slim_checkpoint(tmp_path / "full.pt", tmp_path / "slim.pt")
     data = torch.load(slim, weights_only=False)
     assert "optimizer_state_dict" not in data and data["infos"]["slim"] and data["infos"]["task"] == "Quadruped-Velocity"
+    assert data["infos"]["learning_rate"] == pytest.approx(3.7e-4)
     assert slim.stat().st_size < (run / "model_1.pt").stat().st_size / 2
+    # Fixed schedule: the first iteration after the resume runs at the recorded rate, not 1e-3.
     assert train.main(["--task", "Quadruped-Velocity", "--max_iterations", "3", "--log_root", str(tmp_path / "logs"),
-                       "--checkpoint", str(slim), *SMALL]) == 0
+                       "--checkpoint", str(slim), *SMALL, "agent.algorithm.schedule=fixed"]) == 0
     out = capsys.readouterr().out
-    assert "slim checkpoint" in out and "resumed from" in out
+    assert "slim checkpoint" in out and "resumed from" in out and "learning rate 3.70e-04 (the one it was saved with)" in out
+    (resumed,) = (tmp_path / "logs" / "Quadruped-Velocity").iterdir()
+    after = torch.load(resumed / "model_2.pt", weights_only=False)
+    assert after["optimizer_state_dict"]["param_groups"][0]["lr"] == pytest.approx(3.7e-4)
 
 
 def test_runner_applies_the_agents_matmul_precision():

@@ -157,12 +157,21 @@ class Runner(OnPolicyRunner):
     def load(self, path: str, load_cfg: dict | None = None, strict: bool = True, map_location: str | None = None) -> dict:
         data = read_checkpoint(path, self.task_name, self.env, map_location=map_location or self.device)
         infos = data.get("infos") or {}
-        if load_cfg is None and infos.get("slim"):
+        slim = load_cfg is None and infos.get("slim")
+        if slim:
             # A slim checkpoint has the networks but no optimizer state: Adam starts afresh.
             load_cfg = {"actor": True, "critic": True, "optimizer": False, "iteration": True}
         # rsl-rl's OnPolicyRunner.load, on the dict already read (it would read the file again).
         if self.alg.load(data, load_cfg, strict):
             self.current_learning_iteration = data["iter"]
+        if slim and infos.get("learning_rate") is not None:
+            # Continue at the rate the run had reached, as a full checkpoint's optimizer state would:
+            # late in a run the adaptive schedule sits near its 1e-5 floor, and a fresh Adam stepping
+            # at the config's starting 1e-3 first undoes part of the policy (docs/results.md,
+            # twenty-fourth and twenty-fifth sessions).
+            self.alg.learning_rate = float(infos["learning_rate"])
+            for group in self.alg.optimizer.param_groups:
+                group["lr"] = self.alg.learning_rate
         self.loaded_infos = infos
         # Curricula continue where they were (play and evaluation have none: nothing to restore).
         if "curriculum" in infos and self.env.curriculum_manager.terms:
@@ -184,11 +193,14 @@ class Runner(OnPolicyRunner):
 
 def save_slim_checkpoint(src: str | os.PathLike, dst: str | os.PathLike) -> Path:
     """Copy checkpoint ``src`` without optimizer state and with every tensor on the CPU: the
-    form committed to the repository (a third of the size; loads for play, export and resume)."""
+    form committed to the repository (a third of the size; loads for play, export and resume).
+    The optimizer's current learning rate stays, as ``infos["learning_rate"]``, for a resume."""
     data = torch.load(src, weights_only=False, map_location="cpu")
-    data.pop("optimizer_state_dict", None)
+    optimizer = data.pop("optimizer_state_dict", None) or {}
     data.pop("rnd_optimizer_state_dict", None)
     data["infos"] = {**(data.get("infos") or {}), "slim": True}
+    if optimizer.get("param_groups"):
+        data["infos"]["learning_rate"] = float(optimizer["param_groups"][0]["lr"])
     dst = Path(dst)
     tmp = dst.with_name(dst.name + f".tmp{os.getpid()}")
     torch.save(data, tmp)
