@@ -1,5 +1,7 @@
 """Markdown table of an evaluation written by ``play.py --json``: one row per group (gait or
-bimanual task, from the ``<group>/<metric>`` keys) and one row over all environments.
+bimanual task, from the ``<group>/<metric>`` keys), the unweighted mean of the groups (when there are
+several: unlike the row over all environments it does not depend on how many episodes the evaluation
+happened to draw of each group) and one row over all environments.
 
     python benchmarks/results_table.py docs/data/quadruped_multigait_eval_h100.json
     python benchmarks/results_table.py eval.json --metrics object_pos_error,object_rot_error,fall_rate
@@ -20,10 +22,13 @@ OBJECT_METRICS = ("object_pos_error_episode_mean", "object_pos_error_episode_se"
                   "goal_ends", "hamming_distance", "contact_location_error",
                   "goals_reached_episode_mean", "goals_at_least_4_share", "longest_goal_streak_episode_mean",
                   "goal_streak_at_least_4_share", "fall_rate", "measured_episodes")
+#: Counts, not rates: their mean over groups means nothing, so the group-mean row leaves them out.
+COUNT_METRICS = ("episodes", "measured_episodes", "measured_commands", "goal_ends")
 
 
 def rows_of(metrics: dict[str, float | None], names: list[str]) -> list[tuple[str, list[float | None]]]:
-    """(group, values) per group found in ``metrics``, then ("all", values)."""
+    """(group, values) per group found in ``metrics``, then ("group mean", values) when there are
+    several groups (None where a group lacks the metric or it is a count), then ("all", values)."""
     groups: list[str] = []
     for key in metrics:
         group, sep, metric = key.rpartition("/")
@@ -31,6 +36,10 @@ def rows_of(metrics: dict[str, float | None], names: list[str]) -> list[tuple[st
                 ("Episode", "Metrics/", "Sim/", "Curriculum/")):
             groups.append(group)
     rows = [(g, [metrics.get(f"{g}/{m}") for m in names]) for g in groups]
+    if len(rows) > 1:
+        columns = zip(*(values for _, values in rows))
+        rows.append(("group mean", [None if m in COUNT_METRICS or any(v is None for v in col) else sum(col) / len(col)
+                                    for m, col in zip(names, columns)]))
     rows.append(("all", [metrics.get(m) for m in names]))
     return rows
 

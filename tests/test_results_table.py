@@ -13,12 +13,19 @@ def test_rows_per_group_then_all(tmp_path, capsys):
     metrics = {"hamming_distance": 0.2, "fall_rate": 0.0, "trot/hamming_distance": 0.1, "trot/fall_rate": 0.0,
                "jump/hamming_distance": 0.3, "jump/fall_rate": None, "Metrics/contact_goal/hamming_distance": 0.5}
     rows = results_table.rows_of(metrics, ["hamming_distance", "fall_rate"])
-    assert rows == [("trot", [0.1, 0.0]), ("jump", [0.3, None]), ("all", [0.2, 0.0])]
+    # The group mean skips a metric any group lacks (jump's fall rate) rather than average a subset.
+    assert rows == [("trot", [0.1, 0.0]), ("jump", [0.3, None]), ("group mean", [pytest.approx(0.2), None]),
+                    ("all", [0.2, 0.0])]
     path = tmp_path / "eval.json"
     path.write_text(json.dumps({"metrics": metrics}))
     assert results_table.main([str(path), "--metrics", "hamming_distance,fall_rate"]) == 0
     out = capsys.readouterr().out.splitlines()
     assert out[2] == "| trot | 0.1000 | 0.0000 |" and out[3] == "| jump | 0.3000 | - |"
+    assert out[4] == "| group mean | 0.2000 | - |" and out[5] == "| all | 0.2000 | 0.0000 |"
+    # A count has no group mean; a lone group has no group-mean row.
+    counted = {"episodes": 30, "trot/episodes": 10, "jump/episodes": 20}
+    assert results_table.rows_of(counted, ["episodes"])[2] == ("group mean", [None])
+    assert [g for g, _ in results_table.rows_of({"x": 1.0, "trot/x": 1.0}, ["x"])] == ["trot", "all"]
     with pytest.raises(SystemExit):
         results_table.main([str(path), "--metrics", "no_such_metric"])
     assert "metric(s) ['no_such_metric'] not in" in capsys.readouterr().err
