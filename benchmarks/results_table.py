@@ -28,7 +28,7 @@ COUNT_METRICS = ("episodes", "measured_episodes", "measured_commands", "goal_end
 
 def rows_of(metrics: dict[str, float | None], names: list[str]) -> list[tuple[str, list[float | None]]]:
     """(group, values) per group found in ``metrics``, then ("group mean", values) when there are
-    several groups (None where a group lacks the metric or it is a count), then ("all", values)."""
+    several groups (see ``group_mean``), then ("all", values)."""
     groups: list[str] = []
     for key in metrics:
         group, sep, metric = key.rpartition("/")
@@ -38,10 +38,19 @@ def rows_of(metrics: dict[str, float | None], names: list[str]) -> list[tuple[st
     rows = [(g, [metrics.get(f"{g}/{m}") for m in names]) for g in groups]
     if len(rows) > 1:
         columns = zip(*(values for _, values in rows))
-        rows.append(("group mean", [None if m in COUNT_METRICS or any(v is None for v in col) else sum(col) / len(col)
-                                    for m, col in zip(names, columns)]))
+        rows.append(("group mean", [group_mean(m, col) for m, col in zip(names, columns)]))
     rows.append(("all", [metrics.get(m) for m in names]))
     return rows
+
+
+def group_mean(name: str, values: tuple[float | None, ...]) -> float | None:
+    """The unweighted mean of one metric over groups; for a standard error (``*_se``) the standard
+    error of that mean, the groups being independent samples. None for a count or a missing value."""
+    if name in COUNT_METRICS or any(v is None for v in values):
+        return None
+    if name.endswith("_se"):
+        return math.sqrt(sum(v * v for v in values)) / len(values)
+    return sum(values) / len(values)
 
 
 def fmt(value: float | None) -> str:

@@ -26,6 +26,8 @@ def test_rows_per_group_then_all(tmp_path, capsys):
     counted = {"episodes": 30, "trot/episodes": 10, "jump/episodes": 20}
     assert results_table.rows_of(counted, ["episodes"])[2] == ("group mean", [None])
     assert [g for g, _ in results_table.rows_of({"x": 1.0, "trot/x": 1.0}, ["x"])] == ["trot", "all"]
+    # The mean's standard error from independent groups' errors 0.3 and 0.4: sqrt(0.09 + 0.16) / 2.
+    assert results_table.group_mean("object_rot_error_episode_se", (0.3, 0.4)) == pytest.approx(0.25)
     with pytest.raises(SystemExit):
         results_table.main([str(path), "--metrics", "no_such_metric"])
     assert "metric(s) ['no_such_metric'] not in" in capsys.readouterr().err
