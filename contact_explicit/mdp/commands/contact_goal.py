@@ -247,7 +247,8 @@ class ContactGoalCommand(ContactGoalBase):
         advance_swing_up: bool = True
         """With ``advance_requires_contact``, also ask the feet with I_1 = 0 to be up at the switch
         (the paper's rule as read here); False checks only the feet meant to be down, so a swing
-        foot that landed early in the reach window holds no switch back (docs/results.md, 23rd session)."""
+        foot that landed early in the reach window holds no switch back, but nothing then makes a
+        swing foot leave the ground (docs/results.md, 23rd and 28th sessions)."""
         progress_threshold: float | None = 0.3
         """Advance only when the base (on the ground) is within this distance of the footholds' centre (m)."""
         max_overdue_s: float = 1.0
