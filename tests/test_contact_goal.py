@@ -548,3 +548,81 @@ def test_evaluation_per_command_deviation_per_gait():
         assert metrics[f"{gait}/measured_commands"] == closed[i]
         assert metrics[f"{gait}/hamming_distance_per_command"] == pytest.approx(deviating[i] / (E * closed[i])), gait
     assert metrics["hamming_distance_per_command"] == pytest.approx(sum(deviating) / (E * sum(closed)))
+
+
+def test_lateral_gap_is_the_narrowest_left_right_distance_negative_where_feet_cross():
+    from fall_breakdown import lateral_gap
+
+    side, pair = torch.tensor([1, -1, 1, -1]), torch.tensor([0, 0, 1, 1])
+    foot_local = torch.zeros(2, 4, 2)
+    foot_local[0, :, 1] = torch.tensor([0.10, -0.10, 0.15, -0.05])   # both pairs 0.2 m apart
+    foot_local[1, :, 1] = torch.tensor([0.02, 0.05, 0.10, -0.10])    # front feet cross by 3 cm
+    torch.testing.assert_close(lateral_gap(foot_local, side, pair), torch.tensor([0.2, -0.03]))
+
+
+def test_binned_rates_count_falls_and_episodes_per_bin():
+    from fall_breakdown import GAP_EDGES, binned_rates
+
+    values = torch.tensor([-0.1, 0.05, 0.05, 0.15, 0.3])
+    fell = torch.tensor([True, False, True, False, False])
+    assert binned_rates(values, fell, GAP_EDGES) == [(-math.inf, 0.0, 1, 1), (0.0, 0.1, 1, 2), (0.1, 0.2, 0, 1),
+                                                     (0.2, math.inf, 0, 1)]
+
+
+def test_fall_recorder_on_tipped_robots(gait_env):
+    # Tip envs 1 and 4 past the bad_orientation limit (1.2 rad) after 3 steps, env 1 pushed 2 steps
+    # earlier: exactly their two episodes end, both falls, with the plans they ran under.
+    from fall_breakdown import FallRecorder, lateral_gap
+
+    env, g = gait_env, gait_env.command_manager.get("contact_goal")
+    env.reset()
+    rec = FallRecorder(env, g)
+    zero = torch.zeros(env.num_envs, env.num_actions)
+    env.event_manager.interval_time_left["push"][1] = 0.0   # fires in the first step
+    for _ in range(3):
+        before = rec.features()
+        _, _, dones, _ = env.step(zero)
+        rec.update(before, dones)
+    assert not dones.any()
+    robot, tip = env.robot, torch.tensor([False, True, False, False, True, False])
+    quat = torch.tensor([math.cos(0.75), math.sin(0.75), 0.0, 0.0]).expand(env.num_envs, -1)  # 1.5 rad about x
+    robot.write_root_state(tip, robot.root_pos_w + torch.tensor([0.0, 0.0, 0.1]), quat,
+                           torch.zeros(env.num_envs, 3), torch.zeros(env.num_envs, 3))
+    before = rec.features()
+    _, _, dones, _ = env.step(zero)
+    rec.update(before, dones)
+    assert torch.equal(dones.bool(), tip)
+    r = rec.result(g.gait_table.names, [0.0, 0.1, 0.2, math.inf])
+    assert (r["episodes"], r["falls"]) == (2, 2)
+    assert r["fall_terms"]["bad_orientation"] == 2 and r["fall_terms"]["time_out"] == 0
+    assert r["falls_within_1_5_s_of_event"] == 1
+    assert r["fall_since_event_s"] == [round(3 * env.step_dt, 2)]   # pushed in step 1, fell in step 4
+    assert r["fall_age_s_quartiles"] == pytest.approx([4 * env.step_dt] * 3)
+    # 24 env steps; env 1 is within 1.5 s of its push in steps 2-4 (the push step itself comes first).
+    assert r["steps_within_1_5_s_of_event_share"] == pytest.approx(3 / 24)
+    held = r["overdue_falls_held_by"]
+    assert sum(held.values()) <= r["falls_while_overdue"] <= 2
+    gaps = lateral_gap(g.foot_local, g._foot_side, g._foot_pair)[tip]
+    counted = [b for b in r["by_lateral_gap"] if b["episodes"]]
+    assert sum(b["episodes"] for b in counted) == 2
+    assert all(any(b["bin"][0] <= float(x) < b["bin"][1] for b in counted) for x in gaps)
+    names = g.gait_table.names
+    for i in g.gait[tip].tolist():
+        assert r["by_gait"][names[i]]["all"]["falls"] >= 1
+
+
+def test_fall_recorder_tells_what_holds_a_plan_back(gait_env):
+    # The plan starts under the robot (footholds' centre within 0.3 m of the base): nothing far;
+    # a base moved 1 m away is too far for the progress rule; the contact part is I_1 against contact.
+    from fall_breakdown import FallRecorder
+
+    env, g = gait_env, gait_env.command_manager.get("contact_goal")
+    env.reset()
+    rec = FallRecorder(env, g)
+    assert not rec.features()["far"].any()
+    robot, moved = env.robot, torch.tensor([True, False, False, False, False, False])
+    robot.write_root_state(moved, robot.root_pos_w + torch.tensor([1.0, 0.0, 0.0]), robot.root_quat_w.clone(),
+                           torch.zeros(env.num_envs, 3), torch.zeros(env.num_envs, 3))
+    f = rec.features()
+    assert torch.equal(f["far"], moved)
+    assert torch.equal(f["mismatch"], (robot.ee_contact != g.indicator).any(dim=1))
