@@ -67,7 +67,9 @@ class FallRecorder:
         self._left = {k: v.clone() for k, v in events.items()}
         self.since_event = torch.full((n,), math.inf, device=dev)
         """Time since an interval event last fired in this episode (s), (num_envs,); inf: none yet."""
-        self.term_names = list(env.termination_manager.term_dones)
+        tm = env.termination_manager
+        # The terms that end an episode as a failure (a time-out is no fall, even in the same step).
+        self.term_names = [k for k, cfg in tm.cfgs.items() if not cfg.time_out]
         # Env steps in all, overdue, and within 1.5 s of an event: the base rates of the fall shares.
         self.steps = torch.zeros(3, dtype=torch.float64, device=dev)
 

@@ -594,7 +594,7 @@ def test_fall_recorder_on_tipped_robots(gait_env):
     assert torch.equal(dones.bool(), tip)
     r = rec.result(g.gait_table.names, [0.0, 0.1, 0.2, math.inf])
     assert (r["episodes"], r["falls"]) == (2, 2)
-    assert r["fall_terms"]["bad_orientation"] == 2 and r["fall_terms"]["time_out"] == 0
+    assert r["fall_terms"] == {"base_contact": 0, "bad_orientation": 2}   # time_out is no fall term
     assert r["falls_within_1_5_s_of_event"] == 1
     assert r["fall_since_event_s"] == [round(3 * env.step_dt, 2)]   # pushed in step 1, fell in step 4
     assert r["fall_age_s_quartiles"] == pytest.approx([4 * env.step_dt] * 3)
