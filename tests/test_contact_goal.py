@@ -96,6 +96,35 @@ def test_max_stance_turn_scales_each_gaits_yaw_rates():
                  device="cpu", verbose=False)
 
 
+def test_min_lateral_gap_moves_close_pairs_apart_and_leaves_the_others():
+    # Same seed, same draws: with a 0.1 m bound only the pairs drawn closer than 0.1 m change,
+    # each foot of such a pair by half the shortfall, so the pair's midpoint stays.
+    from fall_breakdown import lateral_gap
+
+    def plan(*extra):
+        torch.manual_seed(5)
+        env = make_env(small_task("Quadruped-MultiGait", 64, extra), device="cpu", verbose=False)
+        return env.command_manager.get("contact_goal")
+
+    free, bound = plan(), plan("env.commands.contact_goal.params.min_lateral_gap=0.1")
+    y0, y1 = free.foot_local[..., 1], bound.foot_local[..., 1]
+    gaps0 = torch.stack([y0[:, 0] - y0[:, 1], y0[:, 2] - y0[:, 3]], dim=1)   # (envs, pairs): FL-FR, RL-RR
+    gaps1 = torch.stack([y1[:, 0] - y1[:, 1], y1[:, 2] - y1[:, 3]], dim=1)
+    close = gaps0 < 0.1
+    assert close.any() and (~close).any() and (gaps0 < 0).any()   # the draw holds all three cases
+    assert (gaps1 >= 0.1 - 1e-6).all()
+    torch.testing.assert_close(gaps1[close], torch.full_like(gaps1[close], 0.1))
+    torch.testing.assert_close(gaps1[~close], gaps0[~close])
+    torch.testing.assert_close(y1[:, [0, 2]] + y1[:, [1, 3]], y0[:, [0, 2]] + y0[:, [1, 3]])   # midpoints
+    torch.testing.assert_close(bound.offsets[..., 0], free.offsets[..., 0])   # longitudinal untouched
+    torch.testing.assert_close(lateral_gap(bound.foot_local, bound._foot_side, bound._foot_pair),
+                               gaps1.min(dim=1).values)
+    with pytest.raises(ConfigError, match=r"min_lateral_gap needs one left and one right end-effector per pair"):
+        make_env(small_task("Quadruped-MultiGait", 2, ("env.commands.contact_goal.params.min_lateral_gap=0.1",
+                                                       "env.commands.contact_goal.params.foot_pair=[0,0,0,0]")),
+                 device="cpu", verbose=False)
+
+
 def test_straight_plan_moves_each_foot_one_stride_per_cycle():
     N, E = 3, 4
     stride = torch.tensor([0.0, 0.1, 0.3])

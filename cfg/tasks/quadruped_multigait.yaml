@@ -39,6 +39,7 @@ env:
         yaw_rate: [-3.14159, 3.14159]
         curved_fraction: 0.5
         max_stance_turn: null                        # e.g. 0.5 rad: curved plans a planted foot can follow (docs/results.md)
+        min_lateral_gap: null                        # e.g. 0.1 m: no pair's footholds crossed or closer (docs/results.md)
         resample_plan_on_reset: false
         switch_gait: false
         advance_requires_contact: true

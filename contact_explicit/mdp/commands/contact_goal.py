@@ -238,6 +238,12 @@ class ContactGoalCommand(ContactGoalBase):
         down so that the rate's bound x command time x the gait's longest stance stays below it;
         None keeps the sampled rates whatever the gait (the paper's way). With ``switch_gait`` a
         plan keeps the scale of the gait it was drawn for."""
+        min_lateral_gap: float | None = None
+        """Smallest left-right distance between the two footholds of a pair after the offsets (m):
+        where the drawn offsets bring them closer (or across), both move apart symmetrically to this
+        gap. None keeps the drawn offsets (the paper's way), which cross in about 15% of plans; a
+        narrow or crossed pair is where most unpushed falls happen (docs/results.md, 33rd session).
+        Needs one left and one right end-effector per pair."""
         resample_plan_on_reset: bool = False
         """Draw a new plan (gait and geometry) at every reset instead of once at start-up."""
         switch_gait: bool = False
@@ -293,6 +299,15 @@ class ContactGoalCommand(ContactGoalBase):
         self._foot_side = torch.tensor(p.foot_side, dtype=torch.float32, device=dev)
         self._foot_pair = torch.tensor(p.foot_pair, dtype=torch.long, device=dev)
         num_pairs = int(self._foot_pair.max()) + 1
+        if p.min_lateral_gap is not None:
+            left = [[e for e in range(E) if p.foot_pair[e] == k and p.foot_side[e] > 0] for k in range(num_pairs)]
+            right = [[e for e in range(E) if p.foot_pair[e] == k and p.foot_side[e] < 0] for k in range(num_pairs)]
+            if any(len(l) != 1 or len(r) != 1 for l, r in zip(left, right)):
+                raise ConfigError(f"{name}.params.min_lateral_gap needs one left and one right end-effector per "
+                                  f"pair, got foot_pair {list(p.foot_pair)} with foot_side {list(p.foot_side)}")
+            # (num_pairs,) indices of each pair's left and right end-effector.
+            self._pair_left = torch.tensor([l[0] for l in left], device=dev)
+            self._pair_right = torch.tensor([r[0] for r in right], device=dev)
 
         # Plan geometry, per environment.
         self.gait = torch.zeros(N, dtype=torch.long, device=dev)
@@ -337,6 +352,17 @@ class ContactGoalCommand(ContactGoalBase):
         masked_assign_(self.stride, mask, self._uniform(p.stride_length))
         masked_assign_(self.width, m1, self._uniform(p.stance_width, self.width.shape[1]))
         masked_assign_(self.offsets, m3, self._uniform(p.foot_offset, *self.offsets.shape[1:]))
+        if p.min_lateral_gap is not None:
+            self._widen_pairs(mask, p.min_lateral_gap)
+
+    def _widen_pairs(self, mask: torch.Tensor, min_gap: float) -> None:
+        """Move each pair's lateral offsets apart, symmetrically, where the pair's footholds are
+        closer than ``min_gap`` left to right; the environments in ``mask`` only."""
+        y = self.foot_local[..., 1]                                       # (N, E)
+        gap = y[:, self._pair_left] - y[:, self._pair_right]               # (N, num_pairs)
+        push = 0.5 * (min_gap - gap).clamp(min=0.0) * mask[:, None]
+        self.offsets[:, self._pair_left, 1] += push
+        self.offsets[:, self._pair_right, 1] -= push
 
     # ---------------------------------------------------------------------------------------
     # Plan
