@@ -123,6 +123,9 @@ def test_min_lateral_gap_moves_close_pairs_apart_and_leaves_the_others():
         make_env(small_task("Quadruped-MultiGait", 2, ("env.commands.contact_goal.params.min_lateral_gap=0.1",
                                                        "env.commands.contact_goal.params.foot_pair=[0,0,0,0]")),
                  device="cpu", verbose=False)
+    with pytest.raises(ConfigError, match=r"min_lateral_gap must be >= 0 \(m\) or null, got -0.1"):
+        make_env(small_task("Quadruped-MultiGait", 2, ("env.commands.contact_goal.params.min_lateral_gap=-0.1",)),
+                 device="cpu", verbose=False)
 
 
 def test_straight_plan_moves_each_foot_one_stride_per_cycle():

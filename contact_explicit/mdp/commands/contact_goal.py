@@ -300,6 +300,8 @@ class ContactGoalCommand(ContactGoalBase):
         self._foot_pair = torch.tensor(p.foot_pair, dtype=torch.long, device=dev)
         num_pairs = int(self._foot_pair.max()) + 1
         if p.min_lateral_gap is not None:
+            if not p.min_lateral_gap >= 0:
+                raise ConfigError(f"{name}.params.min_lateral_gap must be >= 0 (m) or null, got {p.min_lateral_gap}")
             left = [[e for e in range(E) if p.foot_pair[e] == k and p.foot_side[e] > 0] for k in range(num_pairs)]
             right = [[e for e in range(E) if p.foot_pair[e] == k and p.foot_side[e] < 0] for k in range(num_pairs)]
             if any(len(l) != 1 or len(r) != 1 for l, r in zip(left, right)):
