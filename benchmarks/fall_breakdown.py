@@ -22,24 +22,10 @@ import torch
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from contact_explicit.mdp.commands.contact_goal import lateral_gaps  # noqa: E402  (after the path)
+
 #: Bins of the narrowest left-right foothold gap (m): below 0 the footholds cross.
 GAP_EDGES = (-math.inf, 0.0, 0.1, 0.2, math.inf)
-
-
-def lateral_gap(foot_local: torch.Tensor, side: torch.Tensor, pair: torch.Tensor) -> torch.Tensor:
-    """Narrowest left-right distance between the footholds of a pair, (num_envs,).
-
-    ``foot_local`` (num_envs, num_ee, 2) are footholds in the plan's base-yaw frame (y to the
-    left); ``side`` (num_ee,) is +1 for a left foot, -1 for a right one; ``pair`` (num_ee,) the
-    pair index. Per pair the gap is the lowest left y minus the highest right y, negative where
-    the feet cross; the result is the smallest gap over pairs.
-    """
-    y = foot_local[..., 1]
-    gaps = []
-    for p in range(int(pair.max()) + 1):
-        left, right = (pair == p) & (side > 0), (pair == p) & (side < 0)
-        gaps.append(y[:, left].min(dim=1).values - y[:, right].max(dim=1).values)
-    return torch.stack(gaps, dim=1).min(dim=1).values
 
 
 def binned_rates(values: torch.Tensor, fell: torch.Tensor, edges) -> list[tuple[float, float, int, int]]:
@@ -74,6 +60,7 @@ class FallRecorder:
         self.steps = torch.zeros(3, dtype=torch.float64, device=dev)
 
     def features(self) -> dict[str, torch.Tensor]:
+        """The plan of each env now, (num_envs,) each; ``gap`` is the narrowest pair's left-right gap."""
         g, p = self.goal, self.goal.params
         # What holds an overdue plan back: the feet's contacts against I_1, or the base's distance
         # from the footholds' centre (the two parts of the advance rule).
@@ -83,7 +70,8 @@ class FallRecorder:
             centre = g.location[..., :2].mean(dim=1)
             far = (self.env.robot.root_pos_w[:, :2] - centre).norm(dim=1) >= p.progress_threshold
         return {"gait": g.gait.clone(), "yaw_rate": g.yaw_rate.clone(), "stride": g.stride.clone(),
-                "gap": lateral_gap(g.foot_local, g._foot_side, g._foot_pair), "overdue": g.overdue.clone(),
+                "gap": lateral_gaps(g.foot_local, g._foot_side, g._foot_pair, g.width.shape[1]).min(dim=1).values,
+                "overdue": g.overdue.clone(),
                 "mismatch": mismatch, "far": far}
 
     def update(self, before: dict[str, torch.Tensor], dones: torch.Tensor) -> None:

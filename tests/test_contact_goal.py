@@ -99,7 +99,7 @@ def test_max_stance_turn_scales_each_gaits_yaw_rates():
 def test_min_lateral_gap_moves_close_pairs_apart_and_leaves_the_others():
     # Same seed, same draws: with a 0.1 m bound only the pairs drawn closer than 0.1 m change,
     # each foot of such a pair by half the shortfall, so the pair's midpoint stays.
-    from fall_breakdown import lateral_gap
+    from contact_explicit.mdp.commands.contact_goal import lateral_gaps
 
     def plan(*extra):
         torch.manual_seed(5)
@@ -117,11 +117,10 @@ def test_min_lateral_gap_moves_close_pairs_apart_and_leaves_the_others():
     torch.testing.assert_close(gaps1[~close], gaps0[~close])
     torch.testing.assert_close(y1[:, [0, 2]] + y1[:, [1, 3]], y0[:, [0, 2]] + y0[:, [1, 3]])   # midpoints
     torch.testing.assert_close(bound.offsets[..., 0], free.offsets[..., 0])   # longitudinal untouched
-    torch.testing.assert_close(lateral_gap(bound.foot_local, bound._foot_side, bound._foot_pair),
-                               gaps1.min(dim=1).values)
-    with pytest.raises(ConfigError, match=r"min_lateral_gap needs one left and one right end-effector per pair"):
+    torch.testing.assert_close(lateral_gaps(bound.foot_local, bound._foot_side, bound._foot_pair, 2), gaps1)
+    with pytest.raises(ConfigError, match=r"min_lateral_gap needs a left and a right end-effector in every pair"):
         make_env(small_task("Quadruped-MultiGait", 2, ("env.commands.contact_goal.params.min_lateral_gap=0.1",
-                                                       "env.commands.contact_goal.params.foot_pair=[0,0,0,0]")),
+                                                       "env.commands.contact_goal.params.foot_side=[1,1,-1,-1]")),
                  device="cpu", verbose=False)
     with pytest.raises(ConfigError, match=r"min_lateral_gap must be >= 0 \(m\) or null, got -0.1"):
         make_env(small_task("Quadruped-MultiGait", 2, ("env.commands.contact_goal.params.min_lateral_gap=-0.1",)),
@@ -582,14 +581,18 @@ def test_evaluation_per_command_deviation_per_gait():
     assert metrics["hamming_distance_per_command"] == pytest.approx(sum(deviating) / (E * sum(closed)))
 
 
-def test_lateral_gap_is_the_narrowest_left_right_distance_negative_where_feet_cross():
-    from fall_breakdown import lateral_gap
+def test_lateral_gaps_are_left_right_distances_per_pair_negative_where_feet_cross():
+    from contact_explicit.mdp.commands.contact_goal import lateral_gaps
 
     side, pair = torch.tensor([1, -1, 1, -1]), torch.tensor([0, 0, 1, 1])
     foot_local = torch.zeros(2, 4, 2)
     foot_local[0, :, 1] = torch.tensor([0.10, -0.10, 0.15, -0.05])   # both pairs 0.2 m apart
     foot_local[1, :, 1] = torch.tensor([0.02, 0.05, 0.10, -0.10])    # front feet cross by 3 cm
-    torch.testing.assert_close(lateral_gap(foot_local, side, pair), torch.tensor([0.2, -0.03]))
+    torch.testing.assert_close(lateral_gaps(foot_local, side, pair, 2), torch.tensor([[0.2, 0.2], [-0.03, 0.2]]))
+    # Two left feet and one right in a pair: the lower left one counts.
+    three = torch.tensor([[[0.0, 0.3], [0.0, 0.12], [0.0, -0.1]]])
+    torch.testing.assert_close(lateral_gaps(three, torch.tensor([1, 1, -1]), torch.tensor([0, 0, 0]), 1),
+                               torch.tensor([[0.22]]))
 
 
 def test_binned_rates_count_falls_and_episodes_per_bin():
@@ -604,7 +607,8 @@ def test_binned_rates_count_falls_and_episodes_per_bin():
 def test_fall_recorder_on_tipped_robots(gait_env):
     # Tip envs 1 and 4 past the bad_orientation limit (1.2 rad) after 3 steps, env 1 pushed 2 steps
     # earlier: exactly their two episodes end, both falls, with the plans they ran under.
-    from fall_breakdown import FallRecorder, lateral_gap
+    from contact_explicit.mdp.commands.contact_goal import lateral_gaps
+    from fall_breakdown import FallRecorder
 
     env, g = gait_env, gait_env.command_manager.get("contact_goal")
     env.reset()
@@ -634,7 +638,7 @@ def test_fall_recorder_on_tipped_robots(gait_env):
     assert r["steps_within_1_5_s_of_event_share"] == pytest.approx(3 / 24)
     held = r["overdue_falls_held_by"]
     assert sum(held.values()) <= r["falls_while_overdue"] <= 2
-    gaps = lateral_gap(g.foot_local, g._foot_side, g._foot_pair)[tip]
+    gaps = lateral_gaps(g.foot_local, g._foot_side, g._foot_pair, 2).min(dim=1).values[tip]
     counted = [b for b in r["by_lateral_gap"] if b["episodes"]]
     assert sum(b["episodes"] for b in counted) == 2
     assert all(any(b["bin"][0] <= float(x) < b["bin"][1] for b in counted) for x in gaps)

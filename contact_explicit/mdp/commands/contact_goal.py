@@ -62,6 +62,19 @@ def foothold_positions(n_land: torch.Tensor, theta0: torch.Tensor, origin: torch
     return torch.cat([xy, z[..., None]], dim=-1)
 
 
+def lateral_gaps(foot_local: torch.Tensor, side: torch.Tensor, pair: torch.Tensor, num_pairs: int) -> torch.Tensor:
+    """Left-right distance between the footholds of each pair, (num_envs, num_pairs).
+
+    ``foot_local`` (num_envs, num_ee, 2) are footholds in the plan's base-yaw frame (y to the
+    left); ``side`` (num_ee,) is +1 for a left end-effector, -1 for a right one; ``pair``
+    (num_ee,) its pair index. A pair's gap is its lowest left y minus its highest right y:
+    negative where the footholds cross.
+    """
+    y = foot_local[..., 1]
+    return torch.stack([y[:, (pair == k) & (side > 0)].min(dim=1).values - y[:, (pair == k) & (side < 0)].max(dim=1).values
+                        for k in range(num_pairs)], dim=1)
+
+
 def contact_phases(indicator: torch.Tensor, time_left: torch.Tensor, delta: float) -> dict[str, torch.Tensor]:
     """Reach / hold / detach masks (num_envs, num_ee) from ``I_1`` (num_envs, num_ee) and ``s`` (num_envs,)."""
     late = (time_left <= delta)[:, None]
@@ -243,7 +256,7 @@ class ContactGoalCommand(ContactGoalBase):
         where the drawn offsets bring them closer (or across), both move apart symmetrically to this
         gap. None keeps the drawn offsets (the paper's way), which cross in about 15% of plans; a
         narrow or crossed pair is where most unpushed falls happen (docs/results.md, 33rd session).
-        Needs one left and one right end-effector per pair."""
+        Needs a left and a right end-effector in every pair."""
         resample_plan_on_reset: bool = False
         """Draw a new plan (gait and geometry) at every reset instead of once at start-up."""
         switch_gait: bool = False
@@ -302,14 +315,10 @@ class ContactGoalCommand(ContactGoalBase):
         if p.min_lateral_gap is not None:
             if not p.min_lateral_gap >= 0:
                 raise ConfigError(f"{name}.params.min_lateral_gap must be >= 0 (m) or null, got {p.min_lateral_gap}")
-            left = [[e for e in range(E) if p.foot_pair[e] == k and p.foot_side[e] > 0] for k in range(num_pairs)]
-            right = [[e for e in range(E) if p.foot_pair[e] == k and p.foot_side[e] < 0] for k in range(num_pairs)]
-            if any(len(l) != 1 or len(r) != 1 for l, r in zip(left, right)):
-                raise ConfigError(f"{name}.params.min_lateral_gap needs one left and one right end-effector per "
+            sides = [{s for s, k in zip(p.foot_side, p.foot_pair) if k == pair} for pair in range(num_pairs)]
+            if any(not (1 in s and -1 in s) for s in sides):
+                raise ConfigError(f"{name}.params.min_lateral_gap needs a left and a right end-effector in every "
                                   f"pair, got foot_pair {list(p.foot_pair)} with foot_side {list(p.foot_side)}")
-            # (num_pairs,) indices of each pair's left and right end-effector.
-            self._pair_left = torch.tensor([l[0] for l in left], device=dev)
-            self._pair_right = torch.tensor([r[0] for r in right], device=dev)
 
         # Plan geometry, per environment.
         self.gait = torch.zeros(N, dtype=torch.long, device=dev)
@@ -360,11 +369,9 @@ class ContactGoalCommand(ContactGoalBase):
     def _widen_pairs(self, mask: torch.Tensor, min_gap: float) -> None:
         """Move each pair's lateral offsets apart, symmetrically, where the pair's footholds are
         closer than ``min_gap`` left to right; the environments in ``mask`` only."""
-        y = self.foot_local[..., 1]                                       # (N, E)
-        gap = y[:, self._pair_left] - y[:, self._pair_right]               # (N, num_pairs)
-        push = 0.5 * (min_gap - gap).clamp(min=0.0) * mask[:, None]
-        self.offsets[:, self._pair_left, 1] += push
-        self.offsets[:, self._pair_right, 1] -= push
+        gap = lateral_gaps(self.foot_local, self._foot_side, self._foot_pair, self.width.shape[1])
+        push = 0.5 * (min_gap - gap).clamp(min=0.0) * mask[:, None]      # (N, num_pairs)
+        self.offsets[..., 1] += self._foot_side * push[:, self._foot_pair]
 
     # ---------------------------------------------------------------------------------------
     # Plan
