@@ -22,8 +22,6 @@ import torch
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from contact_explicit.mdp.commands.contact_goal import lateral_gaps  # noqa: E402  (after the path)
-
 #: Bins of the narrowest left-right foothold gap (m): below 0 the footholds cross.
 GAP_EDGES = (-math.inf, 0.0, 0.1, 0.2, math.inf)
 
@@ -64,15 +62,9 @@ class FallRecorder:
         g, p = self.goal, self.goal.params
         # What holds an overdue plan back: the feet's contacts against I_1, or the base's distance
         # from the footholds' centre (the two parts of the advance rule).
-        mismatch = ~g._contacts_match_plan(swing_up=p.advance_swing_up)
-        far = torch.zeros_like(mismatch)
-        if p.progress_threshold is not None:
-            centre = g.location[..., :2].mean(dim=1)
-            far = (self.env.robot.root_pos_w[:, :2] - centre).norm(dim=1) >= p.progress_threshold
         return {"gait": g.gait.clone(), "yaw_rate": g.yaw_rate.clone(), "stride": g.stride.clone(),
-                "gap": lateral_gaps(g.foot_local, g._foot_side, g._foot_pair, g.width.shape[1]).min(dim=1).values,
-                "overdue": g.overdue.clone(),
-                "mismatch": mismatch, "far": far}
+                "gap": g.pair_gaps().min(dim=1).values, "overdue": g.overdue.clone(),
+                "mismatch": ~g._contacts_match_plan(swing_up=p.advance_swing_up), "far": ~g.base_over_footholds()}
 
     def update(self, before: dict[str, torch.Tensor], dones: torch.Tensor) -> None:
         """After a step whose pre-step plan ``before`` (``features()``) the ended episodes ran under."""

@@ -99,8 +99,6 @@ def test_max_stance_turn_scales_each_gaits_yaw_rates():
 def test_min_lateral_gap_moves_close_pairs_apart_and_leaves_the_others():
     # Same seed, same draws: with a 0.1 m bound only the pairs drawn closer than 0.1 m change,
     # each foot of such a pair by half the shortfall, so the pair's midpoint stays.
-    from contact_explicit.mdp.commands.contact_goal import lateral_gaps
-
     def plan(*extra):
         torch.manual_seed(5)
         env = make_env(small_task("Quadruped-MultiGait", 64, extra), device="cpu", verbose=False)
@@ -117,7 +115,7 @@ def test_min_lateral_gap_moves_close_pairs_apart_and_leaves_the_others():
     torch.testing.assert_close(gaps1[~close], gaps0[~close])
     torch.testing.assert_close(y1[:, [0, 2]] + y1[:, [1, 3]], y0[:, [0, 2]] + y0[:, [1, 3]])   # midpoints
     torch.testing.assert_close(bound.offsets[..., 0], free.offsets[..., 0])   # longitudinal untouched
-    torch.testing.assert_close(lateral_gaps(bound.foot_local, bound._foot_side, bound._foot_pair, 2), gaps1)
+    torch.testing.assert_close(bound.pair_gaps(), gaps1)
     with pytest.raises(ConfigError, match=r"min_lateral_gap needs a left and a right end-effector in every pair"):
         make_env(small_task("Quadruped-MultiGait", 2, ("env.commands.contact_goal.params.min_lateral_gap=0.1",
                                                        "env.commands.contact_goal.params.foot_side=[1,1,-1,-1]")),
@@ -607,7 +605,6 @@ def test_binned_rates_count_falls_and_episodes_per_bin():
 def test_fall_recorder_on_tipped_robots(gait_env):
     # Tip envs 1 and 4 past the bad_orientation limit (1.2 rad) after 3 steps, env 1 pushed 2 steps
     # earlier: exactly their two episodes end, both falls, with the plans they ran under.
-    from contact_explicit.mdp.commands.contact_goal import lateral_gaps
     from fall_breakdown import FallRecorder
 
     env, g = gait_env, gait_env.command_manager.get("contact_goal")
@@ -638,7 +635,7 @@ def test_fall_recorder_on_tipped_robots(gait_env):
     assert r["steps_within_1_5_s_of_event_share"] == pytest.approx(3 / 24)
     held = r["overdue_falls_held_by"]
     assert sum(held.values()) <= r["falls_while_overdue"] <= 2
-    gaps = lateral_gaps(g.foot_local, g._foot_side, g._foot_pair, 2).min(dim=1).values[tip]
+    gaps = g.pair_gaps().min(dim=1).values[tip]
     counted = [b for b in r["by_lateral_gap"] if b["episodes"]]
     assert sum(b["episodes"] for b in counted) == 2
     assert all(any(b["bin"][0] <= float(x) < b["bin"][1] for b in counted) for x in gaps)

@@ -369,8 +369,7 @@ class ContactGoalCommand(ContactGoalBase):
     def _widen_pairs(self, mask: torch.Tensor, min_gap: float) -> None:
         """Move each pair's lateral offsets apart, symmetrically, where the pair's footholds are
         closer than ``min_gap`` left to right; the environments in ``mask`` only."""
-        gap = lateral_gaps(self.foot_local, self._foot_side, self._foot_pair, self.width.shape[1])
-        push = 0.5 * (min_gap - gap).clamp(min=0.0) * mask[:, None]      # (N, num_pairs)
+        push = 0.5 * (min_gap - self.pair_gaps()).clamp(min=0.0) * mask[:, None]      # (N, num_pairs)
         self.offsets[..., 1] += self._foot_side * push[:, self._foot_pair]
 
     # ---------------------------------------------------------------------------------------
@@ -382,6 +381,19 @@ class ContactGoalCommand(ContactGoalBase):
         """Foot positions relative to the base reference, base-yaw frame, (num_envs, num_ee, 2)."""
         y = self._foot_side * 0.5 * self.width[:, self._foot_pair]
         return torch.stack([self._foot_x.expand_as(y), y], dim=-1) + self.offsets
+
+    def pair_gaps(self) -> torch.Tensor:
+        """Left-right distance between each pair's footholds, (num_envs, num_pairs); negative where they cross."""
+        return lateral_gaps(self.foot_local, self._foot_side, self._foot_pair, self.width.shape[1])
+
+    def base_over_footholds(self) -> torch.Tensor:
+        """The progress rule: the base within ``progress_threshold`` of the current footholds'
+        centre, (num_envs,) bool; all True without a threshold."""
+        threshold = self.params.progress_threshold
+        if threshold is None:
+            return torch.ones(self.num_envs, dtype=torch.bool, device=self.device)
+        centre = self.location[..., :2].mean(dim=1)
+        return (self.env.robot.root_pos_w[:, :2] - centre).norm(dim=1) < threshold
 
     def _refresh(self) -> None:
         """Recompute I_1, I_2, p_1, p_2 from the plan row (all environments)."""
@@ -407,7 +419,6 @@ class ContactGoalCommand(ContactGoalBase):
 
     def compute(self, dt: float) -> None:
         p = self.params
-        robot = self.env.robot
         self._measure_step()
         self._update_metrics()
         self.time_left_contact.sub_(dt)
@@ -416,8 +427,7 @@ class ContactGoalCommand(ContactGoalBase):
         if p.advance_requires_contact:
             ok &= self._contacts_match_plan(swing_up=p.advance_swing_up)
         if p.progress_threshold is not None:
-            centre = self.location[..., :2].mean(dim=1)
-            ok &= (robot.root_pos_w[:, :2] - centre).norm(dim=1) < p.progress_threshold
+            ok &= self.base_over_footholds()
         advance = self._advance(due, ok, dt, p.max_overdue_s)
         self.goal_reached.copy_(ok.float())
         self.metrics["goals_reached"] += self.goal_reached
