@@ -12,7 +12,7 @@ import torch
 from contact_explicit.mdp import manipulation as mterms
 from contact_explicit.rl.runner import make_env
 from contact_explicit.sim import SceneCfg, build_scene
-from contact_explicit.sim.kinematics import site_ik
+from contact_explicit.sim.kinematics import gravity_held_targets, site_ik
 from contact_explicit.sim.objects import ObjectCfg, TableCfg, contact_locations
 from contact_explicit.utils.config import ConfigError
 from contact_explicit.utils.math import (
@@ -714,6 +714,62 @@ def test_reset_with_the_hands_on_the_object_holds_them_there():
     assert bool((lifted.abs() < 0.02).all()), lifted                  # no sag out of the grip
 
 
+ARM_XML = """<mujoco><option timestep="0.002"/>
+  <worldbody><body name="upper"><joint name="shoulder" axis="0 1 0" damping="0.5"/>
+    <geom type="capsule" fromto="0 0 0 0.3 0 0" size="0.03" mass="1"/>
+    <body name="fore" pos="0.3 0 0"><joint name="elbow" axis="0 1 0" damping="0.5"/>
+      <geom type="capsule" fromto="0 0 0 0.25 0 0" size="0.03" mass="0.5"/>
+      <body name="hand" pos="0.25 0 0"><geom type="sphere" size="0.04" mass="0.2"/><site name="palm"/></body>
+    </body></body></worldbody>
+  <actuator><position joint="shoulder" kp="20"/><position joint="elbow" kp="20"/></actuator></mujoco>"""
+
+
+@pytest.mark.parametrize("load", [0.0, 3.0])
+def test_gravity_held_targets_hold_the_arm_still_under_its_weight_and_a_load(load):
+    # Plain MuJoCo, a soft two-link arm held out horizontally: driven to the targets, with a
+    # downward force of `load` N on the hand (at the site, the hand's centre of mass), it stays
+    # where it was; the targets that ignore the load let it sag by load * lever / kp.
+    mjm = mujoco.MjModel.from_xml_string(ARM_XML)
+    data = mujoco.MjData(mjm)
+    site = mjm.site("palm").id
+    force = np.array([0.0, 0.0, -load])
+    targets = gravity_held_targets(mjm, data, [0, 1], [0, 1], [(site, force)])
+    ignoring = gravity_held_targets(mjm, data, [0, 1], [0, 1])
+    for ctrl, still in ((targets, True), (ignoring, load == 0.0)):
+        mujoco.mj_resetData(mjm, data)
+        data.ctrl[:] = ctrl
+        for _ in range(3000):
+            data.xfrc_applied[mjm.body("hand").id, :3] = force
+            mujoco.mj_step(mjm, data)
+        drift = np.abs(data.qpos).max()
+        assert (drift < 2e-3) == still, (load, still, data.qpos)
+
+
+def test_reset_with_the_object_lifted_between_the_hands_starts_holding_it():
+    # lift: the drawn episodes start with the box 5 cm up between the squeezing hands, whose
+    # targets also carry its weight, as repose episodes at their first hold command (not told to
+    # let go by the approach). Kept at the grasp target the box stays off the table, and at the
+    # curriculum's first stage (a target 5 cm up) the first hold command ends with a pose goal.
+    torch.manual_seed(1)
+    env = make_env(small_task("Humanoid-Bimanual", 2, (
+        "env.events.hands_on_object={func: ResetHandsOnObject, mode: reset, params: {fraction: 1.0, lift: 0.05}}",)),
+        device="cpu", verbose=False)
+    env.reset()
+    cmd, obj = env.command_manager.terms["object_pose"], env.objects["object"]
+    arms = env.action_manager.terms["arms"]
+    assert cmd.task.tolist() == [0, 0] and cmd.row.tolist() == [1, 1], (cmd.task, cmd.row)
+    assert bool(cmd.indicator.all()), cmd.indicator
+    assert torch.allclose(obj.pos_w[:, 2], obj.default_pos[2] + 0.05)
+    hold = (arms.target - arms.offset) / arms.params.scale
+    in_air = []
+    for _ in range(80):
+        env.step(hold)
+        in_air.append(~obj.supported & env.robot.ee_contact.all(dim=1))
+    assert bool(torch.stack(in_air[5:]).all()), torch.stack(in_air).float().mean(0)
+    assert bool((obj.pos_w[:, 2] > obj.default_pos[2] + 0.02).all()), obj.pos_w[:, 2]
+    assert bool((cmd.metrics["pose_goals_reached"] >= 1).all()), cmd.metrics["pose_goals_reached"]
+
+
 def test_reset_with_the_hands_on_the_object_rejects_bad_settings():
     with pytest.raises(ConfigError, match=r"fraction must be in \[0, 1\], got 1.5"):
         make_env(small_task("Humanoid-Bimanual-Repose", 2, (
@@ -723,6 +779,13 @@ def test_reset_with_the_hands_on_the_object_rejects_bad_settings():
         make_env(small_task("Humanoid-Bimanual-Repose", 2, (
             "env.events.hands_on_object={func: ResetHandsOnObject, mode: reset, params: {action_name: legs}}",)),
             device="cpu", verbose=False)
+    with pytest.raises(ConfigError, match=r"lift must be >= 0 \(m above the rest pose\), got -0.05"):
+        make_env(small_task("Humanoid-Bimanual-Repose", 2, (
+            "env.events.hands_on_object={func: ResetHandsOnObject, mode: reset, params: {lift: -0.05}}",)),
+            device="cpu", verbose=False)
+    with pytest.raises(ConfigError, match=r"start holding the object only as repose, and the tasks are \['reorient'\]"):
+        make_env(small_task("Humanoid-Bimanual-Reorient", 2, (
+            "env.events.hands_on_object={func: ResetHandsOnObject, mode: reset}",)), device="cpu", verbose=False)
 
 
 def test_evaluation_reports_the_errors_each_goal_ends_with(bimanual_env):

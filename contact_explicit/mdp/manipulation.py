@@ -8,6 +8,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+import numpy as np
 import torch
 
 from contact_explicit.managers.manager_base import ManagerTerm
@@ -132,16 +133,19 @@ def object_tipped(env: "ManagerBasedRlEnv", max_tilt: float, max_lift: float = 0
 
 class ResetHandsOnObject(ManagerTerm):
     """Reset event: a share of the resets start with both hands touching the object at their
-    repose contact points (the object at rest, the hands pressing), not at the default pose. A
-    first lift needs the hands on the object before any lift pays; starting some episodes there
-    lets the policy meet that state from the first iterations. The arm action's target starts at
-    the grasp plus the gravity sag of the soft arm PD (tau_gravity / kp), so the hands stay put
-    until the policy's own actions take over through the action filter.
+    repose contact points, pressing, not at the default pose; the object at rest, or ``lift``
+    above it, held in the air. A first lift needs the hands on the object before any lift pays,
+    and a lifted object before holding it up pays; starting some episodes there lets the policy
+    meet those states from the first iterations (reference-state initialisation). The arm
+    action's target starts at the grasp plus the gravity sag of the soft arm PD (tau_gravity /
+    kp), so the hands stay put until the policy's own actions take over through the action filter.
+    The drawn episodes are repose episodes that begin at their first hold command
+    (:meth:`BimanualObjectCommand.start_holding`): held hands are not first told to let go.
 
     The arm pose is solved once, by inverse kinematics in plain MuJoCo on the scene at its default
-    state, for the hand sites just touching (the contact points less the command's
-    ``contact_offset``) and, for the target, ``squeeze`` further in; resets write both to the drawn
-    envs without leaving the device.
+    state (the object raised by ``lift``), for the hand sites just touching (the contact points
+    less the command's ``contact_offset``) and, for the target, ``squeeze`` further in; resets
+    write both to the drawn envs without leaving the device.
     """
 
     @dataclass
@@ -156,12 +160,17 @@ class ResetHandsOnObject(ManagerTerm):
         """The held target puts the hand sites this far (m) inside the faces, so the PD presses."""
         max_error: float = 0.02
         """Largest distance (m) the IK may leave between a hand and its point; farther is a config error."""
+        lift: float = 0.0
+        """The drawn episodes start with the object this far (m) above its rest pose, between the
+        hands (0: at rest on the table)."""
 
     def __init__(self, env: "ManagerBasedRlEnv", cfg, name: str = ""):
         super().__init__(env, cfg, name)
         p = self.params
         if not 0.0 <= p.fraction <= 1.0:
             raise ConfigError(f"{name}.params.fraction must be in [0, 1], got {p.fraction}")
+        if p.lift < 0.0:
+            raise ConfigError(f"{name}.params.lift must be >= 0 (m above the rest pose), got {p.lift}")
         self.joint_ids: torch.Tensor | None = None
         """Joints of the action term, (num_arm_joints,); with ``grasp_pos`` solved at the first
         reset (the event manager is built before the action manager)."""
@@ -169,6 +178,8 @@ class ResetHandsOnObject(ManagerTerm):
         """The grasp's positions of those joints, (num_arm_joints,)."""
         self.grasp_target: torch.Tensor | None = None
         """The actuator targets that hold the grasp against gravity, (num_arm_joints,)."""
+        self.object_pos: torch.Tensor | None = None
+        """Where the drawn episodes start the object: its rest position raised by ``lift``, (3,)."""
 
     def _solve(self) -> None:
         """The grasp, by IK from env 0's state just after its first reset (the scene's default state)."""
@@ -190,11 +201,12 @@ class ResetHandsOnObject(ManagerTerm):
         normals = torch.tensor([r.direction for r in cmd.params.repose_contacts], dtype=torch.float32)
         normals = normals / normals.norm(dim=-1, keepdim=True)                 # (num_ee, 3), outward
         just_touching = cmd.local_contacts[0].cpu() - cmd.params.contact_offset * normals   # repose, object frame
+        self.object_pos = obj.default_pos + torch.tensor([0.0, 0.0, p.lift], device=self.device)
 
         def arm_pose(inset: float):
             """Arm joint positions with the hand sites ``inset`` inside the just-touching points."""
             local = just_touching - inset * normals
-            pos = obj.default_pos.cpu()[None] + quat_apply(obj.default_quat.cpu().expand(len(local), 4), local)
+            pos = self.object_pos.cpu()[None] + quat_apply(obj.default_quat.cpu().expand(len(local), 4), local)
             for e, site in enumerate(robot.ee_site_ids):
                 err = site_ik(mjm, data, site, chain_joints(mjm, site, driven), pos[e].double().numpy())
                 if err > p.max_error:
@@ -204,7 +216,10 @@ class ResetHandsOnObject(ManagerTerm):
 
         self.grasp_pos = torch.tensor(arm_pose(0.0), dtype=torch.float32, device=self.device)
         arm_pose(p.squeeze)
-        held = gravity_held_targets(mjm, data, driven, env.action_manager.terms[p.action_name].actuator_ids)
+        # Lifted, the hands also carry the object's weight, shared between them.
+        weight = obj.cfg.mass * mjm.opt.gravity / len(robot.ee_site_ids) if p.lift > 0.0 else np.zeros(3)
+        held = gravity_held_targets(mjm, data, driven, env.action_manager.terms[p.action_name].actuator_ids,
+                                    [(site, weight) for site in robot.ee_site_ids])
         self.grasp_target = torch.tensor(held, dtype=torch.float32, device=self.device)
 
     def __call__(self, env: "ManagerBasedRlEnv", env_mask: torch.Tensor) -> None:
@@ -215,3 +230,8 @@ class ResetHandsOnObject(ManagerTerm):
         pos[:, self.joint_ids] = self.grasp_pos
         env.robot.write_joint_state(drawn, pos, env.robot.joint_vel)
         env.action_manager.terms[self.params.action_name].start_at(drawn, self.grasp_target)
+        cmd = _pose_cmd(env, self.params.command_name)
+        if self.params.lift > 0.0:
+            cmd.object.write_state(drawn, self.object_pos.expand(env.num_envs, 3),
+                                   cmd.object.default_quat.expand(env.num_envs, 4))
+        cmd.start_holding(drawn)

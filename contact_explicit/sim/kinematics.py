@@ -60,11 +60,19 @@ def chain_joints(mjm: mujoco.MjModel, site: int, among: list[int] | None = None)
     return [j for j in joints if j in keep]
 
 
-def gravity_held_targets(mjm: mujoco.MjModel, data: mujoco.MjData, joints: list[int], actuators: list[int]) -> np.ndarray:
+def gravity_held_targets(mjm: mujoco.MjModel, data: mujoco.MjData, joints: list[int], actuators: list[int],
+                         site_loads: list[tuple[int, np.ndarray]] = ()) -> np.ndarray:
     """Targets for the position ``actuators`` of ``joints`` (MuJoCo ids, same order) that hold the
-    joints at rest where ``data.qpos`` has them: q + tau_bias / kp, since a soft PD sags by
-    tau_gravity / kp. Zeroes ``data.qvel`` and runs ``mj_forward``."""
+    joints at rest where ``data.qpos`` has them: q + tau / kp, since a soft PD sags by tau / kp
+    under a load tau; tau = tau_gravity - J^T f over the ``site_loads`` (site id, world force (3,)
+    acting on the robot there, e.g. the weight of a held object). Zeroes ``data.qvel`` and runs
+    ``mj_forward``."""
     data.qvel[:] = 0.0
     mujoco.mj_forward(mjm, data)
+    tau = data.qfrc_bias.copy()
+    jac = np.zeros((3, mjm.nv))
+    for site, force in site_loads:
+        mujoco.mj_jacSite(mjm, data, jac, None, site)
+        tau -= jac.T @ np.asarray(force, float)
     kp = mjm.actuator_gainprm[actuators, 0]
-    return data.qpos[mjm.jnt_qposadr[joints]] + data.qfrc_bias[mjm.jnt_dofadr[joints]] / kp
+    return data.qpos[mjm.jnt_qposadr[joints]] + tau[mjm.jnt_dofadr[joints]] / kp

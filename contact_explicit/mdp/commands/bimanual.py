@@ -173,6 +173,8 @@ class BimanualObjectCommand(ContactGoalBase):
         """Contact-command counter since reset, (num_envs,)."""
         self.turns = torch.zeros(N, device=dev)
         """Reorient: number of turns asked so far (hold commands begun), (num_envs,)."""
+        self._hold_at_start = torch.zeros(N, dtype=torch.bool, device=dev)
+        # Envs whose next reset starts holding (set by a reset event through start_holding).
         self.grasp_yaw = torch.zeros(N, device=dev)
         """Turn of the contact points about the object's vertical, object frame (rad), (num_envs,):
         0 for repose; chosen per reorient cycle (see ``Params.reorient_regrasp``)."""
@@ -331,6 +333,16 @@ class BimanualObjectCommand(ContactGoalBase):
         self.indicator.copy_(self._row_indicator(self.row))
         self.next_indicator.copy_(self._row_indicator(self.row + 1))
 
+    def start_holding(self, env_mask: torch.Tensor) -> None:
+        """Start the next episode of the envs in ``env_mask`` (num_envs,) as repose holding the
+        object: no approach command, the plan begins at its first hold. For reset events that put
+        the hands on the object (mdp.ResetHandsOnObject); events run before the command's reset,
+        which consumes the request, so an episode that starts held is not first told to let go."""
+        if self._task_probs[TASKS.index("repose")] <= 0:
+            raise ConfigError(f"{self.name}: an episode can start holding the object only as repose, "
+                              f"and the tasks are {list(self.params.tasks)}")
+        self._hold_at_start |= env_mask
+
     # Manager hooks -------------------------------------------------------------------------
 
     def compute(self, dt: float) -> None:
@@ -389,8 +401,11 @@ class BimanualObjectCommand(ContactGoalBase):
     def reset(self, env_mask: torch.Tensor) -> None:
         self._reset_metrics(env_mask)
         new_task = torch.multinomial(self._task_probs, self.num_envs, replacement=True)
-        masked_assign_(self.task, env_mask, new_task)
+        held = self._hold_at_start & env_mask
+        masked_assign_(self.task, env_mask, torch.where(held, TASKS.index("repose"), new_task))
         self.row.masked_fill_(env_mask, 0)
+        self.row.add_(held.long())          # row 1: the first hold (repose row 0 approaches)
+        self._hold_at_start.masked_fill_(env_mask, False)
         self.overdue.masked_fill_(env_mask, 0.0)
         self.turns.masked_fill_(env_mask, 0.0)
         self.goal_ended.masked_fill_(env_mask, False)
