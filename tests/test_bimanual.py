@@ -845,3 +845,11 @@ def test_object_errors_are_per_step_means_over_the_episode(bimanual_env):
     air = torch.stack(air).mean(dim=0)
     assert torch.allclose(metrics["object_in_air"], air) and air[1] == 0.5 and air[0] == 0.0
     assert float(pos.std(dim=0).max()) > 1e-4                         # the arms moved the object
+
+
+def test_held_lift_times_the_box_up_until_it_first_touches_down():
+    from held_lift import time_up
+
+    # (steps, num_envs): env 0 down at step 2, env 1 at step 1 (up again later: still 1), env 2 never.
+    in_air = torch.tensor([[1, 1, 1], [1, 0, 1], [0, 1, 1]], dtype=torch.bool)
+    assert time_up(in_air, 0.02).tolist() == pytest.approx([0.04, 0.02, 0.06])

@@ -1,0 +1,103 @@
+"""Does a bimanual policy hold a box up? Hand it the box in the air and watch it, step by step.
+
+Every env starts a repose episode with the box ``--lift`` above its rest pose, squeezed between
+both hands (``mdp.ResetHandsOnObject`` with ``fraction`` 1), at the curriculum's first stage
+(a target 5 cm straight up, ``range_scale`` 0). Per step of the rollout it prints the share of
+envs with the box off the table, with both hands on it, and the box's mean height above rest;
+then how long the box stayed up (the first step it touched the table again) and the pose goals
+reached. ``--lift 0`` starts the box at rest between the hands instead: the share in the air is
+then the policy's own lifts.
+
+    python benchmarks/held_lift.py --checkpoint CKPT --device cpu
+    python benchmarks/held_lift.py --checkpoint CKPT --lift 0 --steps 300
+
+Policy observations are noise-free and the policy deterministic, as in play.py.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import torch
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+#: Steps at which the per-step line is printed (and any later multiple of 50).
+REPORT_STEPS = (0, 1, 2, 5, 10, 20, 30, 50)
+
+
+def held_lift_overrides(lift: float) -> list[str]:
+    """Config overrides that start every Humanoid-Bimanual env holding the box ``lift`` m up."""
+    return ["env.observations.policy.enable_corruption=false",
+            "env.commands.object_pose.params.tasks=[repose]",
+            "env.commands.object_pose.params.range_scale=0.0",
+            "env.events.hands_on_object={func: ResetHandsOnObject, mode: reset, "
+            f"params: {{fraction: 1.0, lift: {lift}}}}}"]
+
+
+def time_up(in_air: torch.Tensor, dt: float) -> torch.Tensor:
+    """Per env, the time (s) until the box first touched the table again, from per-step flags
+    ``in_air`` (steps, num_envs) bool; the whole rollout where it never did."""
+    steps = in_air.shape[0]
+    down = ~in_air
+    first = torch.where(down.any(dim=0), down.float().argmax(dim=0), torch.full_like(down[0], steps, dtype=torch.long))
+    return first.float() * dt
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--checkpoint", required=True, help="a Humanoid-Bimanual checkpoint")
+    p.add_argument("--task", default="Humanoid-Bimanual")
+    p.add_argument("--num_envs", type=int, default=64)
+    p.add_argument("--steps", type=int, default=150, help="env steps to roll out (default 150, 3 s)")
+    p.add_argument("--lift", type=float, default=0.05, help="start height above rest (m, default 0.05)")
+    p.add_argument("--device", default="cpu")
+    p.add_argument("--json", default=None, metavar="FILE", help="also write the figures to FILE")
+    p.add_argument("overrides", nargs="*", help="config overrides key=value")
+    args = p.parse_args(argv)
+
+    from contact_explicit.rl.runner import load_policy, make_env
+    from contact_explicit.tasks import load_task
+
+    task = load_task(args.task, [f"env.num_envs={args.num_envs}", *held_lift_overrides(args.lift), *args.overrides])
+    task.env.curriculum = {}   # the stage is set by range_scale above
+    torch.manual_seed(task.seed)
+    env = make_env(task, device=args.device, verbose=False)
+    _, policy = load_policy(env, task, args.checkpoint)
+    obj, cmd = env.objects["object"], env.command_manager.terms["object_pose"]
+    obs = env.reset()
+    policy.reset()   # no hidden state from the load's dummy step
+    in_air, lines = [], []
+    with torch.inference_mode():
+        for t in range(args.steps):
+            obs, _, dones, _ = env.step(policy(obs))
+            policy.reset(dones)
+            up = ~obj.supported
+            in_air.append(up.clone())
+            if t in REPORT_STEPS or t % 50 == 0 or t == args.steps - 1:
+                row = {"step": t, "in_air": float(up.float().mean()),
+                       "both_hands": float(env.robot.ee_contact.all(dim=1).float().mean()),
+                       "height": float((obj.pos_w[:, 2] - obj.default_pos[2]).mean())}
+                lines.append(row)
+                print(f"step {t:4d}  box in the air {row['in_air']:.2f}  both hands on it {row['both_hands']:.2f}  "
+                      f"height above rest {row['height']:+.3f} m")
+    held = time_up(torch.stack(in_air), env.step_dt)
+    result = {"checkpoint": str(args.checkpoint), "lift": args.lift, "num_envs": args.num_envs, "steps": args.steps,
+              "overrides": args.overrides, "per_step": lines,
+              "time_up_s_mean": float(held.mean()), "time_up_s_median": float(held.median()),
+              "in_air_share": float(torch.stack(in_air).float().mean()),
+              "pose_goals_per_env": float(cmd.metrics["pose_goals_reached"].mean())}
+    print(f"box up for {result['time_up_s_mean']:.2f} s on average (median {result['time_up_s_median']:.2f} s) of "
+          f"{args.steps * env.step_dt:.1f} s; in the air {result['in_air_share']:.2f} of the steps; "
+          f"pose goals per env {result['pose_goals_per_env']:.2f}")
+    if args.json:
+        Path(args.json).write_text(json.dumps(result, indent=2) + "\n")
+        print(f"wrote {args.json}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
