@@ -687,17 +687,23 @@ def test_a_scripted_lift_reaches_the_curriculums_first_goals_but_not_the_full_ra
     assert goals[1.0] < 3 <= goals[0.0], goals
 
 
+def hands_on_object_env(task: str, num_envs: int, params: str):
+    """A reset CPU env of ``task`` with the ResetHandsOnObject event (``params``, YAML flow
+    mapping body), and its object command, object and arm action term."""
+    torch.manual_seed(1)
+    env = make_env(small_task(task, num_envs, (
+        f"env.events.hands_on_object={{func: ResetHandsOnObject, mode: reset, params: {{{params}}}}}",)),
+        device="cpu", verbose=False)
+    env.reset()
+    return env, env.command_manager.terms["object_pose"], env.objects["object"], env.action_manager.terms["arms"]
+
+
 def test_reset_with_the_hands_on_the_object_holds_them_there():
     # A share of the resets start with both hands on their repose contact points, pressing, and
     # the arm targets hold them there against gravity: the envs drawn keep both hands on the box
     # for 50 steps of an action that keeps the target; the others start at the default pose.
-    torch.manual_seed(1)
-    env = make_env(small_task("Humanoid-Bimanual-Repose", 4, (
-        "env.events.hands_on_object={func: ResetHandsOnObject, mode: reset, params: {fraction: 0.5}}",)),
-        device="cpu", verbose=False)
-    env.reset()
-    cmd, obj = env.command_manager.terms["object_pose"], env.objects["object"]
-    arms, event = env.action_manager.terms["arms"], env.event_manager.terms["hands_on_object"]
+    env, cmd, obj, arms = hands_on_object_env("Humanoid-Bimanual-Repose", 4, "fraction: 0.5")
+    event = env.event_manager.terms["hands_on_object"]
     touching = obj.default_pos + quat_apply(obj.default_quat.expand(2, 4), cmd.local_contacts[0]) \
         - cmd.params.contact_offset * torch.tensor([[0.0, 1.0, 0.0], [0.0, -1.0, 0.0]])   # along the faces' normals
     at_grasp = (env.robot.ee_pos_w - touching).norm(dim=-1).amax(dim=1) < 0.01     # (num_envs,)
@@ -750,13 +756,7 @@ def test_reset_with_the_object_lifted_between_the_hands_starts_holding_it():
     # targets also carry its weight, as repose episodes at their first hold command (not told to
     # let go by the approach). Kept at the grasp target the box stays off the table, and at the
     # curriculum's first stage (a target 5 cm up) the first hold command ends with a pose goal.
-    torch.manual_seed(1)
-    env = make_env(small_task("Humanoid-Bimanual", 2, (
-        "env.events.hands_on_object={func: ResetHandsOnObject, mode: reset, params: {fraction: 1.0, lift: 0.05}}",)),
-        device="cpu", verbose=False)
-    env.reset()
-    cmd, obj = env.command_manager.terms["object_pose"], env.objects["object"]
-    arms = env.action_manager.terms["arms"]
+    env, cmd, obj, arms = hands_on_object_env("Humanoid-Bimanual", 2, "fraction: 1.0, lift: 0.05")
     assert cmd.task.tolist() == [0, 0] and cmd.row.tolist() == [1, 1], (cmd.task, cmd.row)
     assert bool(cmd.indicator.all()), cmd.indicator
     assert torch.allclose(obj.pos_w[:, 2], obj.default_pos[2] + 0.05)
