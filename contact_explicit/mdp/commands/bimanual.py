@@ -147,6 +147,7 @@ class BimanualObjectCommand(ContactGoalBase):
         for t, w in zip(p.tasks, weights):
             probs[TASKS.index(t)] = w
         self._task_probs = probs.to(self.device)
+        self._draws_repose = bool(probs[TASKS.index("repose")] > 0)   # a host bool: checked per reset
         # Contact locations of the end-effector sites in the object frame: (num_tasks, num_ee, 3).
         if p.ee_site_offset is None:
             site_offset = env.sim.mj_model.geom_size[env.robot.ee_geom_ids, 0]
@@ -338,7 +339,7 @@ class BimanualObjectCommand(ContactGoalBase):
         object: no approach command, the plan begins at its first hold. For reset events that put
         the hands on the object (mdp.ResetHandsOnObject); events run before the command's reset,
         which consumes the request, so an episode that starts held is not first told to let go."""
-        if self._task_probs[TASKS.index("repose")] <= 0:
+        if not self._draws_repose:
             raise ConfigError(f"{self.name}: an episode can start holding the object only as repose, "
                               f"and the tasks are {list(self.params.tasks)}")
         self._hold_at_start |= env_mask
