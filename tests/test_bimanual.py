@@ -711,7 +711,11 @@ def test_reset_with_the_hands_on_the_object_holds_them_there():
     assert at_grasp.any() and at_default.any() and bool((at_grasp ^ at_default).all()), (at_grasp, at_default)
     assert torch.allclose(arms.target[at_grasp], event.grasp_target.expand(int(at_grasp.sum()), -1))
     assert torch.allclose(arms.target[at_default], arms.offset.expand(int(at_default.sum()), -1))
+    # The last raw actions are the ones that keep the target (what the policy observes as its last action).
     hold = (arms.target - arms.offset) / arms.params.scale
+    for raw in (env.action_manager.action, env.action_manager.prev_action):
+        assert torch.allclose(raw[:, arms.action_slice], hold, atol=1e-6), raw
+    assert bool(hold[at_grasp].abs().amax() > 0.1) and bool((hold[at_default] == 0).all()), hold
     for _ in range(50):
         env.step(hold)
     assert bool(env.robot.ee_contact[at_grasp].all()), env.robot.ee_contact

@@ -17,6 +17,8 @@ class ActionTerm(ManagerTerm):
     """Owns ``action_dim`` entries of the action vector and turns them into simulator inputs."""
 
     action_dim: int
+    action_slice: slice
+    """Its entries of the action vector (set by the action manager)."""
 
     def process(self, actions: torch.Tensor) -> None:
         """Store the raw slice (num_envs, action_dim) and compute targets."""
@@ -37,7 +39,11 @@ class ActionManager(ManagerBase):
         for name, term in self.terms.items():
             if not isinstance(term, ActionTerm):
                 raise TypeError(f"env.actions.{name}.func must be an ActionTerm class, got {term!r}")
-        self.total_dim = sum(t.action_dim for t in self.terms.values())
+        start = 0
+        for term in self.terms.values():
+            term.action_slice = slice(start, start + term.action_dim)
+            start += term.action_dim
+        self.total_dim = start
         self.action = torch.zeros(env.num_envs, self.total_dim, device=env.device)
         """Raw actions of this step, (num_envs, action_dim)."""
         self.prev_action = torch.zeros_like(self.action)
@@ -48,10 +54,8 @@ class ActionManager(ManagerBase):
             raise ValueError(f"actions must have shape {tuple(self.action.shape)}, got {tuple(actions.shape)}")
         self.prev_action.copy_(self.action)
         self.action.copy_(actions)
-        start = 0
         for term in self.terms.values():
-            term.process(self.action[:, start:start + term.action_dim])
-            start += term.action_dim
+            term.process(self.action[:, term.action_slice])
 
     def apply(self) -> None:
         for term in self.terms.values():

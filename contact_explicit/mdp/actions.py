@@ -64,10 +64,17 @@ class JointPositionAction(ActionTerm):
         self.env.sim.ctrl_target[:, self._ctrl_idx] = self.target
 
     def reset(self, env_mask: torch.Tensor) -> None:
-        self.start_at(env_mask, self.offset)
+        masked_assign_(self.target, env_mask[:, None], self.offset)   # the manager zeroes the raw actions
 
     def start_at(self, env_mask: torch.Tensor, target: torch.Tensor) -> None:
         """Start the (filtered) target at ``target`` (action_dim,) or (num_envs, action_dim) where
         ``env_mask`` is set: for reset events that set a pose to be held, not sprung out of (the
-        action manager resets before the reset events run)."""
-        masked_assign_(self.target, env_mask[:, None], target)
+        action manager resets before the reset events run). The last raw actions become the one
+        that keeps this target, ``(target - offset) / scale``, so the last-action observation and
+        the action-rate penalty meet a held pose as they would after holding it."""
+        m = env_mask[:, None]
+        masked_assign_(self.target, m, target)
+        held = (target - self.offset) / self.params.scale
+        manager = self.env.action_manager
+        for raw in (manager.action, manager.prev_action):
+            masked_assign_(raw[:, self.action_slice], m, held)
