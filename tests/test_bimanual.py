@@ -851,6 +851,14 @@ def test_object_errors_are_per_step_means_over_the_episode(bimanual_env):
     assert float(pos.std(dim=0).max()) > 1e-4                         # the arms moved the object
 
 
+def test_the_bimanual_tasks_have_the_held_starts_off(bimanual_env):
+    # The event is in the task config with fraction 0: every episode starts with its approach.
+    env = bimanual_env
+    assert env.event_manager.terms["hands_on_object"].params.fraction == 0.0
+    env.reset()
+    assert env.command_manager.terms["object_pose"].row.tolist() == [0, 0, 0, 0]
+
+
 def test_held_lift_times_the_box_up_until_it_first_touches_down():
     from held_lift import time_up
 

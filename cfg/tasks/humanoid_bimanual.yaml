@@ -130,6 +130,10 @@ env:
                                                         success_goals: 3.0, failure_goals: 1.0}}
 
   events:
+    # Off (fraction 0). fraction > 0 starts that share of the episodes as repose with both hands
+    # squeezing the box, `lift` m up: reference-state starts for the first lift (docs/experiments.md),
+    # e.g. env.events.hands_on_object.params.fraction=0.25.
+    hands_on_object: {func: ResetHandsOnObject, mode: reset, params: {fraction: 0.0, lift: 0.05}}
     object_friction: {func: randomize_friction, mode: startup, params: {friction_range: [1.5, 2.5], geoms: object}}
     motor_strength: {func: randomize_actuator_gains, mode: startup,
                      params: {kp_scale_range: [0.9, 1.1], kd_scale_range: [0.9, 1.1]}}

@@ -223,6 +223,8 @@ class ResetHandsOnObject(ManagerTerm):
         self.grasp_target = torch.tensor(held, dtype=torch.float32, device=self.device)
 
     def __call__(self, env: "ManagerBasedRlEnv", env_mask: torch.Tensor) -> None:
+        if self.params.fraction == 0.0:
+            return          # off (the bimanual tasks' default): no work, no random draw
         if self.grasp_pos is None:
             self._solve()   # once: a host copy at the first reset, none after
         drawn = env_mask & (torch.rand(env.num_envs, device=self.device) < self.params.fraction)
