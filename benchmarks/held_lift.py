@@ -84,11 +84,12 @@ def main(argv: list[str] | None = None) -> int:
                 lines.append(row)
                 print(f"step {t:4d}  box in the air {row['in_air']:.2f}  both hands on it {row['both_hands']:.2f}  "
                       f"height above rest {row['height']:+.3f} m")
-    held = time_up(torch.stack(in_air), env.step_dt)
+    in_air = torch.stack(in_air)                             # (steps, num_envs)
+    held = time_up(in_air, env.step_dt)
     result = {"checkpoint": str(args.checkpoint), "lift": args.lift, "num_envs": args.num_envs, "steps": args.steps,
               "overrides": args.overrides, "per_step": lines,
               "time_up_s_mean": float(held.mean()), "time_up_s_median": float(held.median()),
-              "in_air_share": float(torch.stack(in_air).float().mean()),
+              "in_air_share": float(in_air.float().mean()),
               "pose_goals_per_env": float(cmd.metrics["pose_goals_reached"].mean())}
     print(f"box up for {result['time_up_s_mean']:.2f} s on average (median {result['time_up_s_median']:.2f} s) of "
           f"{args.steps * env.step_dt:.1f} s; in the air {result['in_air_share']:.2f} of the steps; "

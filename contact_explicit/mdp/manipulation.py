@@ -8,7 +8,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-import numpy as np
 import torch
 
 from contact_explicit.managers.manager_base import ManagerTerm
@@ -217,9 +216,9 @@ class ResetHandsOnObject(ManagerTerm):
         self.grasp_pos = torch.tensor(arm_pose(0.0), dtype=torch.float32, device=self.device)
         arm_pose(p.squeeze)
         # Lifted, the hands also carry the object's weight, shared between them.
-        weight = obj.cfg.mass * mjm.opt.gravity / len(robot.ee_site_ids) if p.lift > 0.0 else np.zeros(3)
-        held = gravity_held_targets(mjm, data, driven, env.action_manager.terms[p.action_name].actuator_ids,
-                                    [(site, weight) for site in robot.ee_site_ids])
+        weight = obj.cfg.mass * mjm.opt.gravity / len(robot.ee_site_ids)
+        loads = [(site, weight) for site in robot.ee_site_ids] if p.lift > 0.0 else []
+        held = gravity_held_targets(mjm, data, driven, env.action_manager.terms[p.action_name].actuator_ids, loads)
         self.grasp_target = torch.tensor(held, dtype=torch.float32, device=self.device)
 
     def __call__(self, env: "ManagerBasedRlEnv", env_mask: torch.Tensor) -> None:
