@@ -5,11 +5,15 @@ both hands (``mdp.ResetHandsOnObject`` with ``fraction`` 1), at the curriculum's
 (a target 5 cm straight up, ``range_scale`` 0). Per step of the rollout it prints the share of
 envs with the box off the table, with both hands on it, and the box's mean height above rest;
 then how long the box stayed up (the first step it touched the table again) and the pose goals
-reached. ``--lift 0`` starts the box at rest between the hands instead: the share in the air is
-then the policy's own lifts.
+reached, and the reward it collected per step, term by term. ``--lift 0`` starts the box at rest
+between the hands instead: the share in the air is then the policy's own lifts. ``--hold`` replaces
+the policy by a script that keeps sending the action that holds the grasp (the box stays up): its
+reward against a policy's says whether the task's reward prefers holding the box up to what the
+policy does.
 
     python benchmarks/held_lift.py --checkpoint CKPT --device cpu
     python benchmarks/held_lift.py --checkpoint CKPT --lift 0 --steps 300
+    python benchmarks/held_lift.py --hold --device cpu
 
 Policy observations are noise-free and the policy deterministic, as in play.py.
 """
@@ -49,7 +53,9 @@ def time_up(in_air: torch.Tensor, dt: float) -> torch.Tensor:
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--checkpoint", required=True, help="a Humanoid-Bimanual checkpoint")
+    src = p.add_mutually_exclusive_group(required=True)
+    src.add_argument("--checkpoint", help="a Humanoid-Bimanual checkpoint")
+    src.add_argument("--hold", action="store_true", help="no policy: keep the action that holds the grasp")
     p.add_argument("--task", default="Humanoid-Bimanual")
     p.add_argument("--num_envs", type=int, default=64)
     p.add_argument("--steps", type=int, default=150, help="env steps to roll out (default 150, 3 s)")
@@ -66,15 +72,23 @@ def main(argv: list[str] | None = None) -> int:
     task.env.curriculum = {}   # the stage is set by range_scale above
     torch.manual_seed(task.seed)
     env = make_env(task, device=args.device, verbose=False)
-    _, policy = load_policy(env, task, args.checkpoint)
+    policy = None if args.hold else load_policy(env, task, args.checkpoint)[1]
     obj, cmd = env.objects["object"], env.command_manager.terms["object_pose"]
     obs = env.reset()
-    policy.reset()   # no hidden state from the load's dummy step
+    if policy is not None:
+        policy.reset()   # no hidden state from the load's dummy step
+    terms = env.reward_manager.step_values
+    rates = {name: torch.zeros((), device=env.device) for name in terms}
     in_air, lines = [], []
     with torch.inference_mode():
         for t in range(args.steps):
-            obs, _, dones, _ = env.step(policy(obs))
-            policy.reset(dones)
+            # The scripted hold repeats the last action, which the reset event set to hold the grasp.
+            action = env.action_manager.action.clone() if policy is None else policy(obs)
+            obs, _, dones, _ = env.step(action)
+            if policy is not None:
+                policy.reset(dones)
+            for name, value in terms.items():
+                rates[name] += value.mean()
             up = ~obj.supported
             in_air.append(up.clone())
             if t in REPORT_STEPS or t % 50 == 0 or t == args.steps - 1:
@@ -86,14 +100,18 @@ def main(argv: list[str] | None = None) -> int:
                       f"height above rest {row['height']:+.3f} m")
     in_air = torch.stack(in_air)                             # (steps, num_envs)
     held = time_up(in_air, env.step_dt)
-    result = {"checkpoint": str(args.checkpoint), "lift": args.lift, "num_envs": args.num_envs, "steps": args.steps,
+    rates = {name: float(total) / args.steps for name, total in rates.items()}   # weighted, per second
+    result = {"checkpoint": "hold" if args.hold else str(args.checkpoint), "lift": args.lift, "num_envs": args.num_envs, "steps": args.steps,
               "overrides": args.overrides, "per_step": lines,
               "time_up_s_mean": float(held.mean()), "time_up_s_median": float(held.median()),
               "in_air_share": float(in_air.float().mean()),
-              "pose_goals_per_env": float(cmd.metrics["pose_goals_reached"].mean())}
+              "pose_goals_per_env": float(cmd.metrics["pose_goals_reached"].mean()),
+              "reward_rate": sum(rates.values()), "reward_rate_by_term": rates}
     print(f"box up for {result['time_up_s_mean']:.2f} s on average (median {result['time_up_s_median']:.2f} s) of "
           f"{args.steps * env.step_dt:.1f} s; in the air {result['in_air_share']:.2f} of the steps; "
           f"pose goals per env {result['pose_goals_per_env']:.2f}")
+    print(f"reward per second (weighted, mean over envs and steps) {result['reward_rate']:.3f}: "
+          + ", ".join(f"{name} {value:.3f}" for name, value in rates.items()))
     if args.json:
         Path(args.json).write_text(json.dumps(result, indent=2) + "\n")
         print(f"wrote {args.json}")

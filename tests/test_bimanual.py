@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import math
 
 import mujoco
@@ -783,6 +784,9 @@ def test_reset_with_the_hands_on_the_object_rejects_bad_settings():
         make_env(small_task("Humanoid-Bimanual-Repose", 2, (
             "env.events.hands_on_object={func: ResetHandsOnObject, mode: reset, params: {action_name: legs}}",)),
             device="cpu", verbose=False)
+    with pytest.raises(ConfigError, match="unknown action term 'legs'; terms: arms"):   # also while off
+        make_env(small_task("Humanoid-Bimanual", 2, (
+            "env.events.hands_on_object.params.action_name=legs",)), device="cpu", verbose=False)
     with pytest.raises(ConfigError, match=r"lift must be >= 0 \(m above the rest pose\), got -0.05"):
         make_env(small_task("Humanoid-Bimanual-Repose", 2, (
             "env.events.hands_on_object={func: ResetHandsOnObject, mode: reset, params: {lift: -0.05}}",)),
@@ -865,3 +869,18 @@ def test_held_lift_times_the_box_up_until_it_first_touches_down():
     # (steps, num_envs): env 0 down at step 2, env 1 at step 1 (up again later: still 1), env 2 never.
     in_air = torch.tensor([[1, 1, 1], [1, 0, 1], [0, 1, 1]], dtype=torch.bool)
     assert time_up(in_air, 0.02).tolist() == pytest.approx([0.04, 0.02, 0.06])
+
+
+def test_held_lift_scripted_hold_keeps_the_box_up_and_reports_its_reward_by_term(tmp_path):
+    import held_lift
+
+    out = tmp_path / "hold.json"
+    assert held_lift.main(["--hold", "--num_envs", "2", "--steps", "30", "--json", str(out)]) == 0
+    result = json.loads(out.read_text())
+    assert result["checkpoint"] == "hold" and result["in_air_share"] == 1.0, result
+    rates = result["reward_rate_by_term"]
+    # Both hands hold the box 5 cm up at the first stage's target: hold pays ~2 per hand (alpha_hold 1,
+    # hands on their points), the pose reward 2 x (c_pos / (eps_pos + dp) + c_rot / (eps_rot + dtheta))
+    # is near its 4 at dp = dtheta = 0, and nothing reaches or detaches.
+    assert rates["hold"] > 3.0 and rates["object_pose"] > 3.0 and rates["reach"] == 0.0 and rates["detach"] == 0.0, rates
+    assert result["reward_rate"] == pytest.approx(sum(rates.values()))

@@ -190,7 +190,7 @@ def test_rewards_on_hand_set_goals(gait_env):
     offset = torch.tensor([0.05, 0.0, 0.0])
     g.location.copy_(feet + offset)                    # d = 0.05 m for every foot
     g.indicator.copy_(torch.tensor([True, True, False, False]).expand_as(g.indicator))
-    g.time_left_contact.fill_(0.05)                    # s <= delta: the air feet are reaching
+    g.time_left_contact.fill_(0.5 * g.params.delta)    # s <= delta: the air feet are reaching
     sigma, alpha = 0.25, 1.0
     k = math.exp(-0.05 / sigma**2)
     hold_expected = (1 + alpha * k) * contact[:, :2].float().sum(dim=1)   # FL, FR wanted and touching
@@ -323,7 +323,7 @@ def test_goal_markers_are_coloured_by_phase(gait_env):
 
     g = gait_env.command_manager.get("contact_goal")
     g.indicator[0] = torch.tensor([True, False, False, True])
-    g.time_left_contact[0] = 0.05
+    g.time_left_contact[0] = 0.5 * g.params.delta     # reach: s <= delta
     markers = play.goal_markers(gait_env, 0)
     assert len(markers) == 8  # p_1 and p_2 of four feet
     colours = [tuple(m.rgba) for m in markers[::2]]

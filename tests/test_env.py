@@ -114,6 +114,26 @@ def test_joint_offset_reset_moves_only_its_joints_and_holds_the_pose(velocity_en
     env.reset()
 
 
+def test_start_at_gives_the_last_action_that_holds_the_target_clipped_to_what_the_policy_can_send(velocity_env):
+    env = velocity_env
+    env.reset()
+    term, manager = env.action_manager.terms["joint_pos"], env.action_manager
+    mask = torch.tensor([True, False, True, False])
+    scale, offset = term.params.scale, term.offset
+    target = offset + scale * torch.linspace(-3.0, 3.0, term.action_dim)      # raw actions -3 .. 3
+    try:
+        term.params.clip = 2.0
+        term.start_at(mask, target)
+        assert torch.allclose(term.target[mask], target.expand(2, -1)) and torch.equal(term.target[~mask], offset.expand(2, -1))
+        held = manager.action[:, term.action_slice]
+        assert torch.allclose(held[mask], torch.linspace(-3.0, 3.0, term.action_dim).clamp(-2.0, 2.0).expand(2, -1), atol=1e-5)
+        assert torch.equal(held[~mask], torch.zeros(2, term.action_dim))
+        assert torch.equal(manager.prev_action[mask], manager.action[mask])
+    finally:
+        term.params.clip = None
+        env.reset()
+
+
 def test_episode_statistics_are_logged_each_window(velocity_env):
     env = velocity_env
     env.episode_length_buf[0] = env.max_episode_length - 1    # one episode ends inside the window

@@ -28,7 +28,10 @@ env:
       params:
         gaits: [trot, pace, bound, jump, crawl]
         command_duration: [0.34, 0.36]
-        delta: 0.1
+        # A one-step reach window (the control step is 0.02 s): with 0.1 s the swing feet land in
+        # the window's five steps, where r_reach is largest on the target, and the per-step
+        # Hamming distance cannot fall below ~0.14 (docs/results.md, ninth and twenty-eighth sessions).
+        delta: 0.02
         stride_length: [0.0, 0.3]
         stance_width: [0.1, 0.3]
         foot_x: null                                 # nominal footholds: the feet at the default pose
@@ -38,7 +41,9 @@ env:
         heading: [-3.14159, 3.14159]
         yaw_rate: [-3.14159, 3.14159]
         curved_fraction: 0.5
-        max_stance_turn: null                        # e.g. 0.5 rad: curved plans a planted foot can follow (docs/results.md)
+        # Curved plans a planted foot can follow: each gait's yaw rates scaled so that no stance
+        # turns more than 0.5 rad (null: the paper's U[-pi, pi] rad/s for every gait; docs/results.md).
+        max_stance_turn: 0.5
         min_lateral_gap: null                        # e.g. 0.1 m: no pair's footholds crossed or closer (docs/results.md)
         resample_plan_on_reset: false
         switch_gait: false
@@ -79,7 +84,8 @@ env:
     # The paper's contact rewards (sigma, alpha_hold are ours: the paper leaves them open).
     reach: {func: contact_reach, weight: 1.0, params: {command_name: contact_goal, sigma: 0.25}}
     hold: {func: contact_hold, weight: 1.0, params: {command_name: contact_goal, sigma: 0.25, alpha_hold: 1.0}}
-    detach: {func: contact_detach, weight: 1.0, params: {command_name: contact_goal}}
+    # Doubled: swing feet that stay up until the reach window (docs/results.md, twenty-ninth session).
+    detach: {func: contact_detach, weight: 2.0, params: {command_name: contact_goal}}
     goal_bonus: {func: contact_goal_reached, weight: 10.0, params: {command_name: contact_goal}}
     # The paper's regularisers.
     ang_vel_xy: {func: ang_vel_xy_l2, weight: -0.05}
@@ -112,7 +118,7 @@ env:
 
 agent:
   num_steps_per_env: 24
-  max_iterations: 1000
+  max_iterations: 1750   # 22 min at 8192 envs on an H100 (docs/results.md, thirty-fifth session)
   save_interval: 100
   obs_groups: {actor: [policy], critic: [critic]}
   algorithm:

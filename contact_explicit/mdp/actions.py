@@ -71,10 +71,14 @@ class JointPositionAction(ActionTerm):
         ``env_mask`` is set: for reset events that set a pose to be held, not sprung out of (the
         action manager resets before the reset events run). The last raw actions become the one
         that keeps this target, ``(target - offset) / scale``, so the last-action observation and
-        the action-rate penalty meet a held pose as they would after holding it."""
+        the action-rate penalty meet a held pose as they would after holding it. With ``clip``
+        set, a target beyond the clipped range gets the clipped action: the nearest one the
+        policy can send, since no action holds that target."""
         m = env_mask[:, None]
         masked_assign_(self.target, m, target)
         held = (target - self.offset) / self.params.scale
+        if self.params.clip is not None:
+            held = held.clamp(-self.params.clip, self.params.clip)
         manager = self.env.action_manager
         for raw in (manager.action, manager.prev_action):
             masked_assign_(raw[:, self.action_slice], m, held)

@@ -179,6 +179,7 @@ class ResetHandsOnObject(ManagerTerm):
         """The actuator targets that hold the grasp against gravity, (num_arm_joints,)."""
         self.object_pos: torch.Tensor | None = None
         """Where the drawn episodes start the object: its rest position raised by ``lift``, (3,)."""
+        self._names_checked = False
 
     def _solve(self) -> None:
         """The grasp, by IK from env 0's state just after its first reset (the scene's default state)."""
@@ -187,9 +188,6 @@ class ResetHandsOnObject(ManagerTerm):
         from contact_explicit.sim.kinematics import chain_joints, gravity_held_targets, site_ik
 
         env, p = self.env, self.params
-        if p.action_name not in env.action_manager.terms:
-            raise ConfigError(f"{self.name}.params.action_name: unknown action term '{p.action_name}'; "
-                              f"terms: {', '.join(env.action_manager.terms)}")
         self.joint_ids = torch.as_tensor(env.action_manager.terms[p.action_name].joint_ids, device=self.device)
         cmd = _pose_cmd(env, p.command_name)
         mjm, robot, obj = env.sim.mj_model, env.robot, cmd.object
@@ -221,7 +219,19 @@ class ResetHandsOnObject(ManagerTerm):
         held = gravity_held_targets(mjm, data, driven, env.action_manager.terms[p.action_name].actuator_ids, loads)
         self.grasp_target = torch.tensor(held, dtype=torch.float32, device=self.device)
 
+    def _check_names(self) -> None:
+        """The action and command terms named must exist, also while the event is off (fraction 0),
+        so that a misspelt name fails when the env is built, not when the event is turned on."""
+        env, p = self.env, self.params
+        if p.action_name not in env.action_manager.terms:
+            raise ConfigError(f"{self.name}.params.action_name: unknown action term '{p.action_name}'; "
+                              f"terms: {', '.join(env.action_manager.terms)}")
+        _pose_cmd(env, p.command_name)
+        self._names_checked = True
+
     def __call__(self, env: "ManagerBasedRlEnv", env_mask: torch.Tensor) -> None:
+        if not self._names_checked:
+            self._check_names()   # at the first reset, in the env's constructor
         if self.params.fraction == 0.0:
             return          # off (the bimanual tasks' default): no work, no random draw
         if self.grasp_pos is None:
