@@ -884,3 +884,18 @@ def test_held_lift_scripted_hold_keeps_the_box_up_and_reports_its_reward_by_term
     # is near its 4 at dp = dtheta = 0, and nothing reaches or detaches.
     assert rates["hold"] > 3.0 and rates["object_pose"] > 3.0 and rates["reach"] == 0.0 and rates["detach"] == 0.0, rates
     assert result["reward_rate"] == pytest.approx(sum(rates.values()))
+
+
+def test_hand_spread_quantiles_and_report(tmp_path):
+    import hand_spread
+
+    q = hand_spread.quantiles(torch.arange(101.0))
+    assert q == pytest.approx({"q10": 10.0, "q50": 50.0, "q90": 90.0, "q99": 99.0})
+    assert all(math.isnan(v) for v in hand_spread.quantiles(torch.zeros(0)).values())
+    out = tmp_path / "spread.json"
+    assert hand_spread.main(["--checkpoint", "checkpoints/Humanoid-Bimanual.pt", "--num_envs", "2", "--steps", "12",
+                             "--skip", "2", "--lookback", "4", "--json", str(out)]) == 0
+    r = json.loads(out.read_text())
+    # The hands start in the air at the default pose, beside the pelvis and below the shoulders.
+    assert r["hands_off_samples"] > 0 and 0.1 < r["hand_side_m"]["q50"] < 0.4 and 0.6 < r["hand_top_m"]["q50"] < 1.2, r
+    assert r["base_back_m_min"] <= 0.0 and r["base_drop_m_min"] <= 0.0 and r["falls"] == 0, r
