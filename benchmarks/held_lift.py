@@ -101,8 +101,8 @@ def main(argv: list[str] | None = None) -> int:
     in_air = torch.stack(in_air)                             # (steps, num_envs)
     held = time_up(in_air, env.step_dt)
     rates = {name: float(total) / args.steps for name, total in rates.items()}   # weighted, per second
-    result = {"checkpoint": "hold" if args.hold else str(args.checkpoint), "lift": args.lift, "num_envs": args.num_envs, "steps": args.steps,
-              "overrides": args.overrides, "per_step": lines,
+    result = {"checkpoint": "hold" if args.hold else str(args.checkpoint), "lift": args.lift,
+              "num_envs": args.num_envs, "steps": args.steps, "overrides": args.overrides, "per_step": lines,
               "time_up_s_mean": float(held.mean()), "time_up_s_median": float(held.median()),
               "in_air_share": float(in_air.float().mean()),
               "pose_goals_per_env": float(cmd.metrics["pose_goals_reached"].mean()),
