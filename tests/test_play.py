@@ -198,6 +198,9 @@ def test_yaw_rate_sweep_tables_one_row_per_gait_and_band(tmp_path):
     rows = [line for line in res.stdout.splitlines() if line.startswith("| crawl |")]
     assert [r.split(" | ")[1] for r in rows] == ["0.0 - 0.5", "2.0 - 3.0"]
     for band in ("0.0-0.5", "2.0-3.0"):
-        metrics = json.loads((tmp_path / f"crawl_yaw_{band}.json").read_text())["metrics"]
+        result = json.loads((tmp_path / f"crawl_yaw_{band}.json").read_text())
+        # The band is the plans' own yaw rate: the task's per-gait scaling is off.
+        assert "env.commands.contact_goal.params.max_stance_turn=null" in result["overrides"], result["overrides"]
+        metrics = result["metrics"]
         assert 0.0 <= metrics["hamming_distance"] <= 1.0
         assert f"{metrics['hamming_distance']:.4f}" in rows[band == "2.0-3.0"]
