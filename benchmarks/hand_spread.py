@@ -5,6 +5,10 @@ trained on. Over the steps with both hands off the object it gives quantiles of:
 - the hands' farthest reach to the side: the larger |y| of the two hand sites, in m, with the
   robot starting at y = 0;
 - their highest point: the larger z of the two.
+Over the steps with both hands on the object it gives quantiles of their press: the downward force
+both exert through those contacts, in N (world frame, summed over the hands, upward pushes counted
+as 0). A grip that carries the object up presses 0; one that pins it onto the table presses more
+than its weight.
 
 Over all steps it gives the base's farthest drift from where it started, in x (negative: backwards,
 away from the table) and in height, and the falls (the ``robot_fell`` termination) per ended
@@ -65,7 +69,7 @@ def main(argv: list[str] | None = None) -> int:
     obs = env.reset()
     policy.reset()   # no hidden state from the load's dummy step
     start = robot.root_pos_w.clone()                        # (num_envs, 3): every reset starts here
-    side, up = [], []
+    side, up, press = [], [], []
     drift = torch.zeros(env.num_envs, 3, device=env.device)  # most negative x, z change per env
     falls = torch.zeros((), device=env.device)
     ended = torch.zeros((), device=env.device)
@@ -90,11 +94,14 @@ def main(argv: list[str] | None = None) -> int:
             if t >= args.skip:
                 side.append(reach[off])
                 up.append(top[off])
-    side_all, up_all = torch.cat(side), torch.cat(up)
+                on = robot.ee_contact.all(dim=1)
+                press.append((-robot.ee_contact_force[..., 2]).clamp(min=0.0).sum(dim=1)[on])
+    side_all, up_all, press_all = torch.cat(side), torch.cat(up), torch.cat(press)
     before = torch.cat(before_falls) if before_falls else torch.zeros(0, 4, device=env.device)   # (falls, 4)
     result = {"checkpoint": str(args.checkpoint), "task": args.task, "num_envs": args.num_envs, "steps": args.steps,
               "overrides": args.overrides, "hands_off_samples": int(side_all.numel()),
               "hand_side_m": quantiles(side_all), "hand_top_m": quantiles(up_all),
+              "hands_on_samples": int(press_all.numel()), "press_down_n": quantiles(press_all),
               "base_back_m_min": float(drift[:, 0].min()), "base_back_m_q01": float(torch.quantile(drift[:, 0], 0.01)),
               "base_drop_m_min": float(drift[:, 2].min()),
               "falls": int(falls), "episodes_ended": int(ended),
@@ -107,6 +114,8 @@ def main(argv: list[str] | None = None) -> int:
     print(f"both hands off the object: {result['hands_off_samples']} env-steps")
     print(f"  hands' reach to the side |y| (m), q10 / q50 / q90 / q99: {fmt(result['hand_side_m'])}")
     print(f"  hands' highest point z (m),       q10 / q50 / q90 / q99: {fmt(result['hand_top_m'])}")
+    print(f"both hands on the object: {result['hands_on_samples']} env-steps; their press down (N), "
+          f"q10 / q50 / q90 / q99: {fmt(result['press_down_n'])}")
     print(f"base: farthest back {result['base_back_m_min']:+.3f} m, lowest {result['base_drop_m_min']:+.3f} m "
           f"from its start; falls {result['falls']} of {result['episodes_ended']} ended episodes")
     if before.numel():

@@ -3,7 +3,10 @@
 Every env starts a repose episode with the box ``--lift`` above its rest pose, squeezed between
 both hands (``mdp.ResetHandsOnObject`` with ``fraction`` 1), at the curriculum's first stage
 (a target 5 cm straight up, ``range_scale`` 0). Per step of the rollout it prints the share of
-envs with the box off the table, with both hands on it, and the box's mean height above rest;
+envs with the box off the table, with both hands on it, the box's mean height above rest, the
+hands' grip (horizontal force of a hand on the box, N, mean over hands) and their carry (vertical
+force of both hands on the box, N: the box's weight when they hold it up, negative when they press
+it onto the table);
 then how long the box stayed up (the first step it touched the table again) and the pose goals
 reached, and the reward it collected per step, term by term. ``--lift 0`` starts the box at rest
 between the hands instead: the share in the air is then the policy's own lifts. ``--hold`` replaces
@@ -90,14 +93,17 @@ def main(argv: list[str] | None = None) -> int:
             for name, value in terms.items():
                 rates[name] += value.mean()
             up = ~obj.supported
+            force = env.robot.ee_contact_force                  # (num_envs, num_ee, 3), world frame
             in_air.append(up.clone())
             if t in REPORT_STEPS or t % 50 == 0 or t == args.steps - 1:
                 row = {"step": t, "in_air": float(up.float().mean()),
                        "both_hands": float(env.robot.ee_contact.all(dim=1).float().mean()),
-                       "height": float((obj.pos_w[:, 2] - obj.default_pos[2]).mean())}
+                       "height": float((obj.pos_w[:, 2] - obj.default_pos[2]).mean()),
+                       "grip_n": float(force[..., :2].norm(dim=-1).mean()),
+                       "carry_n": float(force[..., 2].sum(dim=1).mean())}
                 lines.append(row)
                 print(f"step {t:4d}  box in the air {row['in_air']:.2f}  both hands on it {row['both_hands']:.2f}  "
-                      f"height above rest {row['height']:+.3f} m")
+                      f"height above rest {row['height']:+.3f} m  grip {row['grip_n']:5.1f} N  carry {row['carry_n']:+6.1f} N")
     in_air = torch.stack(in_air)                             # (steps, num_envs)
     held = time_up(in_air, env.step_dt)
     rates = {name: float(total) / args.steps for name, total in rates.items()}   # weighted, per second

@@ -134,6 +134,24 @@ def test_pose_errors_and_reward_on_hand_set_targets(bimanual_env):
     assert torch.allclose(r, torch.full((4,), 0.02 / 0.07 + 0.1 / 0.4), atol=1e-4)
 
 
+def test_downward_force_penalty_counts_only_pressing_beyond_the_threshold(bimanual_env):
+    env = bimanual_env
+    adr = env.robot._ee_force                                   # (num_ee, 3) sensordata addresses
+    saved = env.sim.sensordata[:, adr].clone()
+    # World-frame net forces of the two hands: pressing down 30 N and 2 N; carrying 5 N; pushing
+    # sideways only; pressing 12 N and 8 N.
+    forces = torch.tensor([[[0.0, -10.0, -30.0], [0.0, 10.0, -2.0]],
+                           [[1.0, -3.0, 5.0], [0.0, 3.0, 5.0]],
+                           [[0.0, -40.0, 0.0], [0.0, 40.0, 0.0]],
+                           [[0.0, 0.0, -12.0], [0.0, 0.0, -8.0]]])
+    env.sim.sensordata[:, adr] = forces
+    try:
+        assert mterms.ee_downward_force(env).tolist() == pytest.approx([32.0, 0.0, 0.0, 20.0])
+        assert mterms.ee_downward_force(env, threshold=10.0).tolist() == pytest.approx([20.0, 0.0, 0.0, 2.0])
+    finally:
+        env.sim.sensordata[:, adr] = saved
+
+
 def test_repose_goal_advances_within_threshold(bimanual_env):
     env = bimanual_env
     env.reset()
@@ -899,3 +917,11 @@ def test_hand_spread_quantiles_and_report(tmp_path):
     # The hands start in the air at the default pose, beside the pelvis and below the shoulders.
     assert r["hands_off_samples"] > 0 and 0.1 < r["hand_side_m"]["q50"] < 0.4 and 0.6 < r["hand_top_m"]["q50"] < 1.2, r
     assert r["base_back_m_min"] <= 0.0 and r["base_drop_m_min"] <= 0.0 and r["falls"] == 0, r
+    assert r["hands_on_samples"] == 0 and math.isnan(r["press_down_n"]["q50"]), r   # not on the box yet
+    # Episodes that start with the hands on the box (repose, held at rest): every step counts.
+    assert hand_spread.main(["--checkpoint", "checkpoints/Humanoid-Bimanual.pt", "--num_envs", "2", "--steps", "6",
+                             "--skip", "0", "--lookback", "4", "--json", str(out),
+                             "env.commands.object_pose.params.tasks=[repose]",
+                             "env.events.hands_on_object.params.fraction=1.0"]) == 0
+    r = json.loads(out.read_text())
+    assert r["hands_on_samples"] > 0 and 0.0 <= r["press_down_n"]["q10"] <= r["press_down_n"]["q99"] < 500.0, r

@@ -38,6 +38,23 @@ def test_robot_stands_and_feet_touch_the_ground(velocity_env):
     assert torch.allclose(feet_z, torch.full_like(feet_z, 0.022), atol=0.01)
 
 
+def test_feet_contact_forces_carry_the_robots_weight_in_the_world_frame(velocity_env):
+    # Standing, the feet's net contact forces average to the weight, pointing down (the force a
+    # foot exerts on the ground), with little sideways: in a contact frame (normal first) the
+    # weight would show in the first component instead. Averaged over 1 s, as the body still sways.
+    env = velocity_env
+    env.reset()
+    for _ in range(25):
+        env.step(torch.zeros(4, 12))
+    total = torch.zeros(4, 3)
+    for _ in range(50):
+        env.step(torch.zeros(4, 12))
+        total += env.robot.ee_contact_force.sum(dim=1) / 50      # (num_envs, 3)
+    weight = float(env.sim.mj_model.body_mass.sum()) * 9.81
+    assert torch.allclose(total[:, 2], torch.full_like(total[:, 2], -weight), rtol=0.05), (total, weight)
+    assert (total[:, :2].norm(dim=-1) < 0.1 * weight).all(), total
+
+
 def test_failed_env_is_reset_and_others_continue(velocity_env):
     env = velocity_env
     env.reset()

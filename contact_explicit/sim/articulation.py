@@ -219,5 +219,7 @@ class Articulation:
 
     @property
     def ee_contact_force(self) -> torch.Tensor:
-        """Net force of the contacts ``ee_contact`` counts (contact frame, normal first), (num_envs, num_ee, 3)."""
+        """Net force each end-effector exerts through the contacts ``ee_contact`` counts, in the world
+        frame (MuJoCo's netforce reduction sums the contacts in the global frame: a standing foot
+        pushes down, -z), (num_envs, num_ee, 3)."""
         return self.sim.sensordata[:, self._ee_force]

@@ -68,7 +68,7 @@ class ContactSensorCfg:
     geoms: str | None = None
     """Regular expression over geom names (used when ``bodies`` is None)."""
     force: bool = False
-    """Also record the net contact force (contact frame, normal first)."""
+    """Also record the net contact force (world frame: MuJoCo's netforce reduction)."""
 
 
 @dataclass
