@@ -102,13 +102,13 @@ def ee_impact_force(env: "ManagerBasedRlEnv", threshold: float) -> torch.Tensor:
     return (env.robot.ee_contact_force.norm(dim=-1) - threshold).clamp(min=0.0).sum(dim=1)
 
 
-
 def ee_downward_force(env: "ManagerBasedRlEnv", threshold: float = 0.0) -> torch.Tensor:
     """Downward force (N) each end-effector presses with beyond ``threshold``, summed over them,
     (num_envs,). A grip that presses an object onto its support holds the contact robustly without
     lifting it; penalised, the hands must carry the object's weight to hold it (docs/results.md,
     thirty-sixth session)."""
     return (-env.robot.ee_contact_force[..., 2] - threshold).clamp(min=0.0).sum(dim=1)
+
 
 # Terminations --------------------------------------------------------------------------
 
