@@ -50,8 +50,9 @@ def test_feet_contact_forces_carry_the_robots_weight_in_the_world_frame(velocity
     for _ in range(50):
         env.step(torch.zeros(4, 12))
         total += env.robot.ee_contact_force.sum(dim=1) / 50      # (num_envs, 3)
-    weight = float(env.sim.mj_model.body_mass.sum()) * 9.81
-    assert torch.allclose(total[:, 2], torch.full_like(total[:, 2], -weight), rtol=0.05), (total, weight)
+    # Each env's own masses: the task randomises the base's at startup.
+    weight = env.sim.model_fields["body_mass"].reshape(4, -1).sum(dim=1) * 9.81   # (num_envs,)
+    assert torch.allclose(total[:, 2], -weight, rtol=0.03), (total, weight)
     assert (total[:, :2].norm(dim=-1) < 0.1 * weight).all(), total
 
 

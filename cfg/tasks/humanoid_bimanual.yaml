@@ -113,6 +113,10 @@ env:
     joint_torques: {func: joint_torques_l2, weight: -1.0e-4}
     action_rate: {func: action_rate_l2, weight: -0.01}
     impact: {func: ee_impact_force, weight: -0.01, params: {threshold: 50.0}}
+    # Off (weight 0): the hands' press onto the table, N beyond 5 N per hand. Trained policies pin
+    # the box down with 30-40 N instead of carrying it (docs/results.md, thirty-sixth session);
+    # e.g. env.rewards.press_down.weight=-0.02 to penalise that.
+    press_down: {func: ee_downward_force, weight: 0.0, params: {threshold: 5.0}}
     termination: {func: is_terminated, weight: -100.0}
 
   terminations:
