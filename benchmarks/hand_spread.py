@@ -57,6 +57,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("overrides", nargs="*", help="config overrides key=value")
     args = p.parse_args(argv)
 
+    from contact_explicit.mdp import ee_downward_force
     from contact_explicit.rl.runner import load_policy, make_env
     from contact_explicit.tasks import load_task
 
@@ -95,7 +96,7 @@ def main(argv: list[str] | None = None) -> int:
                 side.append(reach[off])
                 up.append(top[off])
                 on = robot.ee_contact.all(dim=1)
-                press.append((-robot.ee_contact_force[..., 2]).clamp(min=0.0).sum(dim=1)[on])
+                press.append(ee_downward_force(env)[on])
     side_all, up_all, press_all = torch.cat(side), torch.cat(up), torch.cat(press)
     before = torch.cat(before_falls) if before_falls else torch.zeros(0, 4, device=env.device)   # (falls, 4)
     result = {"checkpoint": str(args.checkpoint), "task": args.task, "num_envs": args.num_envs, "steps": args.steps,
