@@ -7,6 +7,8 @@
 #   bash benchmarks/bimanual_evals.sh TASK=CHECKPOINT [TASK=CHECKPOINT ...]
 #   bash benchmarks/bimanual_evals.sh Humanoid-Bimanual=checkpoints/Humanoid-Bimanual.pt \
 #        Humanoid-Bimanual-OneHot=checkpoints/Humanoid-Bimanual-OneHot.pt
+#   EXTRA="env.actions.arms.params.gravity_compensation=true" bash benchmarks/bimanual_evals.sh ...
+# EXTRA: overrides added to every evaluation (the settings a policy was trained with).
 set -uo pipefail
 # Precompiled warp kernels, when carried (benchmarks/warp_aot.py).
 source "$(dirname "$0")/gpu_kernels.sh"
@@ -16,7 +18,7 @@ OOD="$OOD $P.rot_range.roll=[-1.2,1.2] $P.rot_range.pitch=[-1.2,1.2] $P.rot_rang
 O=env.scene.objects.object
 SPECS=()
 for PAIR in "$@"; do
-  TASK=${PAIR%%=*}; CKPT=${PAIR#*=}
+  TASK=${PAIR%%=*}; CKPT="${PAIR#*=} ${EXTRA:-}"
   SPECS+=("${TASK}_train $TASK $CKPT"
           "${TASK}_ood $TASK $CKPT $OOD"
           "${TASK}_reorient015 $TASK $CKPT $P.tasks=[reorient] $P.rot_threshold=0.15"

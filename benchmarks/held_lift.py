@@ -6,13 +6,14 @@ both hands (``mdp.ResetHandsOnObject`` with ``fraction`` 1), at the curriculum's
 envs with the box off the table, with both hands on it, the box's mean height above rest, the
 hands' grip (horizontal force of a hand on the box, N, mean over hands) and their carry (vertical
 force of both hands on the box, N: the box's weight when they hold it up, negative when they press
-it onto the table);
+it onto the table) and its distance from its target pose (m, rad);
 then how long the box stayed up (the first step it touched the table again) and the pose goals
 reached, and the reward it collected per step, term by term. ``--lift 0`` starts the box at rest
 between the hands instead: the share in the air is then the policy's own lifts. ``--hold`` replaces
 the policy by a script that keeps sending the action that holds the grasp (the box stays up): its
 reward against a policy's says whether the task's reward prefers holding the box up to what the
-policy does.
+policy does. ``--noise STD`` adds Gaussian noise to every action, as training's exploration does
+(the policy's std): how well each way of holding survives it.
 
     python benchmarks/held_lift.py --checkpoint CKPT --device cpu
     python benchmarks/held_lift.py --checkpoint CKPT --lift 0 --steps 300
@@ -63,6 +64,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--num_envs", type=int, default=64)
     p.add_argument("--steps", type=int, default=150, help="env steps to roll out (default 150, 3 s)")
     p.add_argument("--lift", type=float, default=0.05, help="start height above rest (m, default 0.05)")
+    p.add_argument("--noise", type=float, default=0.0, metavar="STD",
+                   help="add N(0, STD) to every action, as training's exploration does (default 0)")
     p.add_argument("--device", default="cpu")
     p.add_argument("--json", default=None, metavar="FILE", help="also write the figures to FILE")
     p.add_argument("overrides", nargs="*", help="config overrides key=value")
@@ -83,10 +86,14 @@ def main(argv: list[str] | None = None) -> int:
     terms = env.reward_manager.step_values
     rates = {name: torch.zeros((), device=env.device) for name in terms}
     in_air, lines = [], []
+    held_action = env.action_manager.action.clone()
     with torch.inference_mode():
         for t in range(args.steps):
             # The scripted hold repeats the last action, which the reset event set to hold the grasp.
             action = env.action_manager.action.clone() if policy is None else policy(obs)
+            if args.noise > 0.0:
+                # The script's held action is the clean one: noise on top, not accumulated.
+                action = (held_action if policy is None else action) + args.noise * torch.randn_like(action)
             obs, _, dones, _ = env.step(action)
             if policy is not None:
                 policy.reset(dones)
@@ -100,14 +107,16 @@ def main(argv: list[str] | None = None) -> int:
                        "both_hands": float(env.robot.ee_contact.all(dim=1).float().mean()),
                        "height": float((obj.pos_w[:, 2] - obj.default_pos[2]).mean()),
                        "grip_n": float(force[..., :2].norm(dim=-1).mean()),
-                       "carry_n": float(force[..., 2].sum(dim=1).mean())}
+                       "carry_n": float(force[..., 2].sum(dim=1).mean()),
+                       "pos_error": float(cmd.pos_error.mean()), "rot_error": float(cmd.rot_error.mean())}
                 lines.append(row)
                 print(f"step {t:4d}  box in the air {row['in_air']:.2f}  both hands on it {row['both_hands']:.2f}  "
-                      f"height above rest {row['height']:+.3f} m  grip {row['grip_n']:5.1f} N  carry {row['carry_n']:+6.1f} N")
+                      f"height above rest {row['height']:+.3f} m  grip {row['grip_n']:5.1f} N  carry {row['carry_n']:+6.1f} N  "
+                      f"target {row['pos_error']:.3f} m {row['rot_error']:.3f} rad away")
     in_air = torch.stack(in_air)                             # (steps, num_envs)
     held = time_up(in_air, env.step_dt)
     rates = {name: float(total) / args.steps for name, total in rates.items()}   # weighted, per second
-    result = {"checkpoint": "hold" if args.hold else str(args.checkpoint), "lift": args.lift,
+    result = {"checkpoint": "hold" if args.hold else str(args.checkpoint), "lift": args.lift, "noise": args.noise,
               "num_envs": args.num_envs, "steps": args.steps, "overrides": args.overrides, "per_step": lines,
               "time_up_s_mean": float(held.mean()), "time_up_s_median": float(held.median()),
               "in_air_share": float(in_air.float().mean()),

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import torch
 
 from contact_explicit.managers.action_manager import ActionTerm
+from contact_explicit.sim.gravity import GravityTorque
 from contact_explicit.utils.batched import masked_assign_
 from contact_explicit.utils.config import ConfigError
 
@@ -16,6 +17,12 @@ class JointPositionAction(ActionTerm):
 
     ``target = offset + scale * a`` with ``offset`` the default pose (or 0), optionally
     low-pass filtered: ``filtered = alpha * target + (1 - alpha) * filtered_prev``.
+
+    With ``gravity_compensation`` the joints also get, as a feedforward torque, what holds the
+    links beyond them up (:class:`~contact_explicit.sim.gravity.GravityTorque`, updated every env
+    step): PD plus gravity compensation, as arm controllers run it. Under soft gains the targets
+    then say where a joint settles, not where it would sag to, and a hand resting on an object
+    does not lay its arm's weight on it.
     """
 
     @dataclass
@@ -30,6 +37,8 @@ class JointPositionAction(ActionTerm):
         """Exponential filter weight of the new target; 1 disables the filter."""
         clip: float | None = None
         """Clip raw actions to [-clip, clip] before scaling."""
+        gravity_compensation: bool = False
+        """Feed the joints' gravity torques forward (clamped to their effort limits)."""
 
     def __init__(self, env, cfg, name=""):
         super().__init__(env, cfg, name)
@@ -49,6 +58,13 @@ class JointPositionAction(ActionTerm):
         self.offset = robot.default_joint_pos[joints].clone() if p.use_default_offset else torch.zeros(len(joints), device=self.device)
         self.target = self.offset.expand(self.num_envs, -1).clone()
         """Joint targets sent to the actuators, (num_envs, action_dim)."""
+        self._gravity = None
+        if p.gravity_compensation:
+            mjm = env.sim.mj_model
+            ids = [mjm.joint(robot.joint_names[j]).id for j in joints]
+            self._gravity = GravityTorque(env.sim, ids)
+            self._dof_idx = torch.tensor([int(mjm.jnt_dofadr[i]) for i in ids], dtype=torch.long, device=self.device)
+            self._effort = robot.effort_limits[[robot.actuated_joints.index(j) for j in joints]]
 
     def process(self, actions: torch.Tensor) -> None:
         p = self.params
@@ -62,6 +78,9 @@ class JointPositionAction(ActionTerm):
 
     def apply(self) -> None:
         self.env.sim.ctrl_target[:, self._ctrl_idx] = self.target
+        if self._gravity is not None:
+            # Held for the decimation's physics steps: the arms move little in 20 ms.
+            self.env.sim.qfrc_applied[:, self._dof_idx] = torch.clamp(self._gravity(), -self._effort, self._effort)
 
     def reset(self, env_mask: torch.Tensor) -> None:
         masked_assign_(self.target, env_mask[:, None], self.offset)   # the manager zeroes the raw actions

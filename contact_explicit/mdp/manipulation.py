@@ -145,7 +145,8 @@ class ResetHandsOnObject(ManagerTerm):
     and a lifted object before holding it up pays; starting some episodes there lets the policy
     meet those states from the first iterations (reference-state initialisation). The arm
     action's target starts at the grasp plus the gravity sag of the soft arm PD (tau_gravity /
-    kp), so the hands stay put until the policy's own actions take over through the action filter.
+    kp; only the object's share where the action feeds the arms' weight forward), so the hands
+    stay put until the policy's own actions take over through the action filter.
     The drawn episodes are repose episodes that begin at their first hold command
     (:meth:`BimanualObjectCommand.start_holding`): held hands are not first told to let go.
 
@@ -224,7 +225,9 @@ class ResetHandsOnObject(ManagerTerm):
         # Lifted, the hands also carry the object's weight, shared between them.
         weight = obj.cfg.mass * mjm.opt.gravity / len(robot.ee_site_ids)
         loads = [(site, weight) for site in robot.ee_site_ids] if p.lift > 0.0 else []
-        held = gravity_held_targets(mjm, data, driven, env.action_manager.terms[p.action_name].actuator_ids, loads)
+        action = env.action_manager.terms[p.action_name]
+        held = gravity_held_targets(mjm, data, driven, action.actuator_ids, loads,
+                                    links=not getattr(action.params, "gravity_compensation", False))
         self.grasp_target = torch.tensor(held, dtype=torch.float32, device=self.device)
 
     def _check_names(self) -> None:

@@ -61,15 +61,16 @@ def chain_joints(mjm: mujoco.MjModel, site: int, among: list[int] | None = None)
 
 
 def gravity_held_targets(mjm: mujoco.MjModel, data: mujoco.MjData, joints: list[int], actuators: list[int],
-                         site_loads: list[tuple[int, np.ndarray]] = ()) -> np.ndarray:
+                         site_loads: list[tuple[int, np.ndarray]] = (), links: bool = True) -> np.ndarray:
     """Targets for the position ``actuators`` of ``joints`` (MuJoCo ids, same order) that hold the
     joints at rest where ``data.qpos`` has them: q + tau / kp, since a soft PD sags by tau / kp
     under a load tau; tau = tau_gravity - J^T f over the ``site_loads`` (site id, world force (3,)
-    acting on the robot there, e.g. the weight of a held object). Zeroes ``data.qvel`` and runs
-    ``mj_forward``."""
+    acting on the robot there, e.g. the weight of a held object). ``links=False`` leaves the
+    links' own weight out of tau, for joints whose controller feeds it forward. Zeroes
+    ``data.qvel`` and runs ``mj_forward``."""
     data.qvel[:] = 0.0
     mujoco.mj_forward(mjm, data)
-    tau = data.qfrc_bias.copy()
+    tau = data.qfrc_bias.copy() if links else np.zeros(mjm.nv)
     jac = np.zeros((3, mjm.nv))
     for site, force in site_loads:
         mujoco.mj_jacSite(mjm, data, jac, None, site)

@@ -131,6 +131,10 @@ class Simulation:
         t = wp.to_torch
         self.qpos, self.qvel, self.qacc, self.ctrl = t(d.qpos), t(d.qvel), t(d.qacc), t(d.ctrl)
         self.xpos, self.xquat, self.cvel = t(d.xpos), t(d.xquat), t(d.cvel)
+        self.xipos, self.xanchor, self.xaxis = t(d.xipos), t(d.xanchor), t(d.xaxis)
+        # Generalised forces written by torch before a step (e.g. a controller's feedforward
+        # torques); the captured step graph reads them where they lie.
+        self.qfrc_applied = t(d.qfrc_applied)
         self.site_xpos, self.geom_xpos = t(d.site_xpos), t(d.geom_xpos)
         self.sensordata, self.actuator_force = t(d.sensordata), t(d.actuator_force)
         self.overflow = t(d.overflow)

@@ -1,0 +1,86 @@
+"""Gravity torques and the arm action's gravity compensation, against plain MuJoCo."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+import torch
+
+from contact_explicit.rl.runner import make_env
+from contact_explicit.sim.gravity import GravityTorque
+from contact_explicit.sim.kinematics import gravity_held_targets
+from contact_explicit.utils.config import ConfigError
+from tests.conftest import small_task
+
+ARM = ".*_(shoulder|elbow|wrist).*_joint"
+# The box moved off to the side, clear of the hands, which then only carry their arms.
+NO_BOX = ("env.scene.objects.object.pos=[0.3,0.3,0.895]", "env.events.object_friction=null")
+
+
+def _env(*overrides):
+    torch.manual_seed(0)
+    return make_env(small_task("Humanoid-Bimanual", 3, (*NO_BOX, *overrides)), device="cpu", verbose=False)
+
+
+def test_gravity_torques_equal_mujocos_bias_at_rest_per_world_masses():
+    env = _env()
+    sim, mjm = env.sim, env.sim.mj_model
+    names = [n for n in env.robot.joint_names if "waist" in n or "knee" in n or "shoulder" in n or "wrist" in n
+             or "elbow" in n]
+    ids = [mjm.joint(n).id for n in names]
+    gravity = GravityTorque(sim, ids)
+    gen = torch.Generator().manual_seed(1)
+    sim.model_fields["body_mass"].mul_(0.5 + torch.rand(sim.model_fields["body_mass"].shape, generator=gen))
+    qpos = sim.qpos.clone()
+    for n in names:
+        qpos[:, mjm.jnt_qposadr[mjm.joint(n).id]] += 0.6 * torch.randn(3, generator=gen)
+    sim.qpos.copy_(qpos)
+    sim.qvel.zero_()
+    sim.forward()
+    tau = gravity().numpy()
+    for w in range(3):
+        mjm.body_mass[:] = sim.model_fields["body_mass"][w].numpy()
+        data = mujoco.MjData(mjm)
+        data.qpos[:] = qpos[w].numpy()
+        mujoco.mj_forward(mjm, data)   # qvel 0: qfrc_bias is gravity alone
+        expected = data.qfrc_bias[mjm.jnt_dofadr[ids]]
+        assert np.abs(expected).max() > 1.0
+        np.testing.assert_allclose(tau[w], expected, atol=1e-4, rtol=1e-4)
+
+
+def test_gravity_torques_need_hinge_or_slide_joints():
+    env = _env()
+    with pytest.raises(ConfigError, match="hinge or slide.*root"):
+        GravityTorque(env.sim, [env.sim.mj_model.joint("root").id])
+
+
+def _arm_sag(env, steps: int = 50) -> float:
+    """Largest gap (rad) between an arm joint and its target after ``steps`` of zero actions."""
+    env.reset()
+    zero = torch.zeros(env.num_envs, env.num_actions)
+    for _ in range(steps):
+        env.step(zero)
+    assert not env.robot.ee_contact.any()
+    arm = env.robot.find_joints(ARM)
+    return float((env.robot.joint_pos[:, arm] - env.action_manager.terms["arms"].target).abs().max())
+
+
+def test_gravity_compensation_holds_the_soft_arms_at_their_targets():
+    # The bimanual arm gains (kp 14) let the arms sag by a tenth of a radian under their own
+    # weight (cfg/robots/g1_arms.yaml); fed forward, gravity no longer moves them.
+    assert _arm_sag(_env()) > 0.08
+    assert _arm_sag(_env("env.actions.arms.params.gravity_compensation=true")) < 0.01
+
+
+def test_held_targets_leave_out_the_links_weight_when_it_is_fed_forward():
+    env = _env()
+    mjm = env.sim.mj_model
+    data = mujoco.MjData(mjm)
+    data.qpos[:] = env.sim.qpos[0].numpy()
+    term = env.action_manager.terms["arms"]
+    joints = [mjm.joint(env.robot.joint_names[j]).id for j in term.joint_ids]
+    q = data.qpos[mjm.jnt_qposadr[joints]].copy()
+    np.testing.assert_allclose(gravity_held_targets(mjm, data, joints, term.actuator_ids, links=False), q)
+    sagging = gravity_held_targets(mjm, data, joints, term.actuator_ids)
+    assert np.abs(sagging - q).max() > 0.05
