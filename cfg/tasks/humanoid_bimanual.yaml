@@ -136,8 +136,10 @@ env:
   events:
     # Off (fraction 0). fraction > 0 starts that share of the episodes as repose with both hands
     # squeezing the box, `lift` m up: reference-state starts for the first lift (docs/experiments.md),
-    # e.g. env.events.hands_on_object.params.fraction=0.25.
-    hands_on_object: {func: ResetHandsOnObject, mode: reset, params: {fraction: 0.0, lift: 0.05}}
+    # e.g. env.events.hands_on_object.params.fraction=0.25. Squeezed 6 cm in (9 N a hand): the
+    # event's 2 cm (3 N) loses the box within 0.7 s under training's action noise (docs/results.md,
+    # thirty-seventh session).
+    hands_on_object: {func: ResetHandsOnObject, mode: reset, params: {fraction: 0.0, lift: 0.05, squeeze: 0.06}}
     object_friction: {func: randomize_friction, mode: startup, params: {friction_range: [1.5, 2.5], geoms: object}}
     motor_strength: {func: randomize_actuator_gains, mode: startup,
                      params: {kp_scale_range: [0.9, 1.1], kd_scale_range: [0.9, 1.1]}}
