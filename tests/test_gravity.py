@@ -84,3 +84,16 @@ def test_held_targets_leave_out_the_links_weight_when_it_is_fed_forward():
     np.testing.assert_allclose(gravity_held_targets(mjm, data, joints, term.actuator_ids, links=False), q)
     sagging = gravity_held_targets(mjm, data, joints, term.actuator_ids)
     assert np.abs(sagging - q).max() > 0.05
+
+
+def test_motor_torques_include_the_feedforward():
+    # With the feedforward carrying the arms, the PD's share is near zero at rest: robot.joint_torque
+    # (the torque penalty's input) must still show the motors holding the arms' weight.
+    env = _env("env.actions.arms.params.gravity_compensation=true")
+    _arm_sag(env, steps=100)
+    term = env.action_manager.terms["arms"]
+    mjm = env.sim.mj_model
+    gravity = GravityTorque(env.sim, [mjm.joint(env.robot.joint_names[j]).id for j in term.joint_ids])()
+    motor = env.robot.joint_torque[:, [env.robot.actuated_joints.index(j) for j in term.joint_ids]]
+    assert gravity.abs().max() > 2.0
+    torch.testing.assert_close(motor, gravity, atol=0.05, rtol=0.05)

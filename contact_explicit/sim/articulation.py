@@ -60,6 +60,7 @@ class Articulation:
         self.actuated_joints = [i for i, j in enumerate(joints) if j in act_of_joint]
         self.actuator_ids = [act_of_joint[joints[i]] for i in self.actuated_joints]
         self._act_idx = _index(self.actuator_ids, device)
+        self._act_dof_idx = _index([int(mjm.jnt_dofadr[joints[i]]) for i in self.actuated_joints], device)
 
         default = torch.zeros(self.num_joints)
         for i, name in enumerate(self.joint_names):
@@ -180,8 +181,9 @@ class Articulation:
 
     @property
     def joint_torque(self) -> torch.Tensor:
-        """Actuator torques of the last physics step, (num_envs, num_actuated)."""
-        return self.sim.actuator_force[:, self._act_idx]
+        """Motor torques of the last physics step, (num_envs, num_actuated): the actuators' plus the
+        feedforward an action term writes to ``qfrc_applied`` (gravity compensation; zero without)."""
+        return self.sim.actuator_force[:, self._act_idx] + self.sim.qfrc_applied[:, self._act_dof_idx]
 
     def write_joint_state(self, mask: torch.Tensor, pos: torch.Tensor, vel: torch.Tensor) -> None:
         """Set joint positions and velocities (num_envs, num_joints) where ``mask`` (num_envs,) is set."""
