@@ -15,7 +15,7 @@ from tests.conftest import small_task
 
 ARM = ".*_(shoulder|elbow|wrist).*_joint"
 # The box moved off to the side, clear of the hands, which then only carry their arms.
-NO_BOX = ("env.scene.objects.object.pos=[0.3,0.3,0.895]", "env.events.object_friction=null")
+NO_BOX = ("env.scene.objects.object.pos=[0.55,0.0,0.895]", "env.events.object_friction=null")
 
 
 def _env(*overrides):
