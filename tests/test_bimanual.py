@@ -902,6 +902,16 @@ def test_held_lift_scripted_hold_keeps_the_box_up_and_reports_its_reward_by_term
     # is near its 4 at dp = dtheta = 0, and nothing reaches or detaches.
     assert rates["hold"] > 3.0 and rates["object_pose"] > 3.0 and rates["reach"] == 0.0 and rates["detach"] == 0.0, rates
     assert result["reward_rate"] == pytest.approx(sum(rates.values()))
+    assert result["per_step"][0]["pos_error"] < 0.01 and result["per_step"][0]["rot_error"] < 0.05, result["per_step"][0]
+
+
+def test_held_lift_noise_shakes_the_light_scripted_grip_loose(tmp_path):
+    import held_lift
+
+    out = tmp_path / "noisy.json"
+    assert held_lift.main(["--hold", "--noise", "1.0", "--num_envs", "4", "--steps", "30", "--json", str(out)]) == 0
+    result = json.loads(out.read_text())
+    assert result["noise"] == 1.0 and result["in_air_share"] < 0.9, result
 
 
 def test_hand_spread_quantiles_and_report(tmp_path):
