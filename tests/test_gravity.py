@@ -14,7 +14,7 @@ from contact_explicit.utils.config import ConfigError
 from tests.conftest import small_task
 
 ARM = ".*_(shoulder|elbow|wrist).*_joint"
-# The box moved off to the side, clear of the hands, which then only carry their arms.
+# The box moved to the far side of the table, out of the hands' reach: they only carry their arms.
 NO_BOX = ("env.scene.objects.object.pos=[0.55,0.0,0.895]", "env.events.object_friction=null")
 
 
