@@ -41,15 +41,16 @@ def test_robot_stands_and_feet_touch_the_ground(velocity_env):
 def test_feet_contact_forces_carry_the_robots_weight_in_the_world_frame(velocity_env):
     # Standing, the feet's net contact forces average to the weight, pointing down (the force a
     # foot exerts on the ground), with little sideways: in a contact frame (normal first) the
-    # weight would show in the first component instead. Averaged over 1 s, as the body still sways.
+    # weight would show in the first component instead. Averaged over 3 s, as the body still sways
+    # (over 1 s an env's mean strayed 5% from its weight, depending on the random state).
     env = velocity_env
     env.reset()
     for _ in range(25):
         env.step(torch.zeros(4, 12))
     total = torch.zeros(4, 3)
-    for _ in range(50):
+    for _ in range(150):
         env.step(torch.zeros(4, 12))
-        total += env.robot.ee_contact_force.sum(dim=1) / 50      # (num_envs, 3)
+        total += env.robot.ee_contact_force.sum(dim=1) / 150     # (num_envs, 3)
     # Each env's own masses: the task randomises the base's at startup.
     weight = env.sim.model_fields["body_mass"].reshape(4, -1).sum(dim=1) * 9.81   # (num_envs,)
     assert torch.allclose(total[:, 2], -weight, rtol=0.03), (total, weight)
