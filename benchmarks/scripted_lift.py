@@ -34,8 +34,8 @@ GRIP_AXIS = np.array([[0.0, 1.0, 0.0]])
 
 def driven_joints(env, action: str = "arms") -> list[int]:
     """MuJoCo joint ids of the joints that action term ``action`` drives, in its order."""
-    mjm, term = env.sim.mj_model, env.action_manager.terms[action]
-    return [mjm.joint(env.robot.joint_names[j]).id for j in term.joint_ids]
+    term = env.action_manager.terms[action]
+    return [env.robot.mj_joint_ids[j] for j in term.joint_ids]
 
 
 def arm_chains(env, action: str = "arms") -> list[list[int]]:

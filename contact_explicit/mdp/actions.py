@@ -61,7 +61,7 @@ class JointPositionAction(ActionTerm):
         self._gravity = None
         if p.gravity_compensation:
             mjm = env.sim.mj_model
-            ids = [mjm.joint(robot.joint_names[j]).id for j in joints]
+            ids = [robot.mj_joint_ids[j] for j in joints]
             self._gravity = GravityTorque(env.sim, ids)
             self._dof_idx = torch.tensor([int(mjm.jnt_dofadr[i]) for i in ids], dtype=torch.long, device=self.device)
             self._effort = robot.effort_limits[[robot.actuated_joints.index(j) for j in joints]]

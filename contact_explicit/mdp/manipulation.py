@@ -202,7 +202,7 @@ class ResetHandsOnObject(ManagerTerm):
         mjm, robot, obj = env.sim.mj_model, env.robot, cmd.object
         data = mujoco.MjData(mjm)
         data.qpos[:] = env.sim.qpos[0].cpu().numpy()
-        driven = [int(mjm.joint(robot.joint_names[j]).id) for j in self.joint_ids.tolist()]
+        driven = [robot.mj_joint_ids[j] for j in self.joint_ids.tolist()]
         qadr = mjm.jnt_qposadr[driven]
         normals = torch.tensor([r.direction for r in cmd.params.repose_contacts], dtype=torch.float32)
         normals = normals / normals.norm(dim=-1, keepdim=True)                 # (num_ee, 3), outward

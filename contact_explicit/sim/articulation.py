@@ -50,6 +50,8 @@ class Articulation:
 
         joints = [j for j in range(mjm.njnt) if int(mjm.jnt_type[j]) in (int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE))]
         self.joint_names: list[str] = [mjm.joint(j).name for j in joints]
+        self.mj_joint_ids: list[int] = joints
+        """MuJoCo joint id of each joint, in joint order (for plain-MuJoCo lookups)."""
         self.num_joints = len(joints)
         self._qpos_idx = _index([int(mjm.jnt_qposadr[j]) for j in joints], device)
         self._dof_idx = _index([int(mjm.jnt_dofadr[j]) for j in joints], device)
