@@ -15,8 +15,6 @@ error (unknown task, missing or mismatched checkpoint, bad override).
 from __future__ import annotations
 
 import argparse
-import json
-import math
 import sys
 import time
 from pathlib import Path
@@ -157,7 +155,7 @@ def play(task: Any, args: argparse.Namespace, checkpoint: Path | None) -> int:
 
     print(format_table(metrics))
     if args.json:
-        write_json(Path(args.json), metrics, task.name, checkpoint, args)
+        write_metrics(Path(args.json), metrics, task.name, checkpoint, args)
         print(f"wrote {args.json}")
     overflow = env.sim.overflow_report()
     if overflow:
@@ -343,9 +341,11 @@ def format_table(metrics: dict[str, float]) -> str:
     return "\n".join(lines)
 
 
-def write_json(path: Path, metrics: dict[str, float], task_name: str, checkpoint: Path | None,
-               args: argparse.Namespace) -> None:
-    """Metrics plus what produced them; NaN (nothing measured) becomes null to stay valid JSON."""
+def write_metrics(path: Path, metrics: dict[str, float], task_name: str, checkpoint: Path | None,
+                  args: argparse.Namespace) -> None:
+    """Write the metrics plus what produced them as JSON; NaN (nothing measured) becomes null."""
+    from contact_explicit.utils.io import write_json
+
     data = {
         "task": task_name,
         "checkpoint": str(checkpoint) if checkpoint is not None else None,
@@ -353,10 +353,9 @@ def write_json(path: Path, metrics: dict[str, float], task_name: str, checkpoint
         "steps": args.steps,
         "warmup_steps": args.warmup_steps,
         "overrides": list(args.overrides),
-        "metrics": {k: (None if math.isnan(v) else v) for k, v in metrics.items()},
+        "metrics": metrics,
     }
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(data, indent=2) + "\n")
+    write_json(path, data)
 
 
 if __name__ == "__main__":

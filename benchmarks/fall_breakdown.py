@@ -13,7 +13,6 @@ counts once, with the plan it ended under.
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 from pathlib import Path
@@ -167,6 +166,7 @@ def main(argv=None) -> int:
     from contact_explicit.mdp.commands import ContactGoalCommand
     from contact_explicit.rl.runner import load_for_rollout
     from contact_explicit.utils.config import ConfigError
+    from contact_explicit.utils.io import write_json
 
     overrides = [*args.overrides] + ([f"seed={args.seed}"] if args.seed is not None else [])
     try:
@@ -191,9 +191,8 @@ def main(argv=None) -> int:
     result = rec.result(goal.gait_table.names, [lo + (hi - lo) * k / 3 for k in range(3)] + [math.inf])
     print_report(result)
     if args.json:
-        Path(args.json).write_text(json.dumps({"task": task.name, "checkpoint": str(args.checkpoint),
-                                               "num_envs": args.num_envs, "steps": args.steps,
-                                               "overrides": args.overrides, "seed": task.seed, **result}, indent=1))
+        write_json(args.json, {"task": task.name, "checkpoint": str(args.checkpoint), "num_envs": args.num_envs,
+                               "steps": args.steps, "overrides": args.overrides, "seed": task.seed, **result})
         print(f"wrote {args.json}")
     return 0
 

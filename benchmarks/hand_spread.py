@@ -23,7 +23,6 @@ whether both hands were off the object, and their reach to the side and their hi
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 
@@ -60,6 +59,7 @@ def main(argv: list[str] | None = None) -> int:
     from contact_explicit.mdp import ee_downward_force
     from contact_explicit.rl.runner import load_policy, make_env
     from contact_explicit.tasks import load_task
+    from contact_explicit.utils.io import write_json
 
     task = load_task(args.task, [f"env.num_envs={args.num_envs}", "env.observations.policy.enable_corruption=false",
                                  *args.overrides])
@@ -124,7 +124,7 @@ def main(argv: list[str] | None = None) -> int:
               f"{result['before_fall_hands_off_share']:.0%}; base height {fmt(result['before_fall_base_height_m'])}; "
               f"hands' side {fmt(result['before_fall_hand_side_m'])}, top {fmt(result['before_fall_hand_top_m'])} m")
     if args.json:
-        Path(args.json).write_text(json.dumps(result, indent=2) + "\n")
+        write_json(args.json, result)
         print(f"wrote {args.json}")
     return 0
 

@@ -25,7 +25,6 @@ Policy observations are noise-free and the policy deterministic, as in play.py.
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 
@@ -73,6 +72,7 @@ def main(argv: list[str] | None = None) -> int:
 
     from contact_explicit.rl.runner import load_policy, make_env
     from contact_explicit.tasks import load_task
+    from contact_explicit.utils.io import write_json
 
     task = load_task(args.task, [f"env.num_envs={args.num_envs}", *held_lift_overrides(args.lift), *args.overrides])
     task.env.curriculum = {}   # the stage is set by range_scale above
@@ -128,7 +128,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"reward per second (weighted, mean over envs and steps) {result['reward_rate']:.3f}: "
           + ", ".join(f"{name} {value:.3f}" for name, value in rates.items()))
     if args.json:
-        Path(args.json).write_text(json.dumps(result, indent=2) + "\n")
+        write_json(args.json, result)
         print(f"wrote {args.json}")
     return 0
 

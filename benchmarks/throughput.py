@@ -17,7 +17,6 @@ from __future__ import annotations
 import argparse
 import contextlib
 import io
-import json
 import sys
 import time
 from pathlib import Path
@@ -74,6 +73,7 @@ def main(argv=None) -> int:
 
     from contact_explicit.rl.runner import Runner, make_env
     from contact_explicit.tasks import load_task
+    from contact_explicit.utils.io import write_json
 
     task = load_task(args.task, [*args.overrides, f"env.num_envs={args.num_envs}"])
     env = make_env(task, device=args.device, verbose=False)
@@ -161,7 +161,7 @@ def main(argv=None) -> int:
     if overflow:
         print(f"  warning: {overflow}")
     if args.json:
-        Path(args.json).write_text(json.dumps(figures, indent=2))
+        write_json(args.json, figures)
     return 0
 
 

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import argparse
 import itertools
-import json
 import math
 import sys
 from pathlib import Path
@@ -39,6 +38,7 @@ def main(argv=None) -> int:
     from contact_explicit.mdp.commands import ContactGoalCommand, UniformVelocityCommand
     from contact_explicit.rl.runner import load_for_rollout
     from contact_explicit.utils.config import ConfigError
+    from contact_explicit.utils.io import write_json
     from contact_explicit.utils.math import quat_apply_inverse, yaw_quat
 
     cells = list(itertools.product(args.vx, args.vy))
@@ -109,8 +109,8 @@ def main(argv=None) -> int:
     for vx in args.vx:
         print(f"  {vx:9.2f} " + "".join(f"{grid[f'{vx:+.2f},{vy:+.2f}']:8.3f}" for vy in args.vy))
     if args.json:
-        Path(args.json).write_text(json.dumps({"task": task.name, "checkpoint": args.checkpoint, "grid": grid,
-                                               "mean": sum(cell_err) / len(cell_err)}, indent=2))
+        write_json(args.json, {"task": task.name, "checkpoint": args.checkpoint, "grid": grid,
+                               "mean": sum(cell_err) / len(cell_err)})
     return 0 if all(math.isfinite(e) for e in cell_err) else 1
 
 
