@@ -41,8 +41,9 @@ def held_lift_overrides(lift: float) -> list[str]:
     return ["env.observations.policy.enable_corruption=false",
             "env.commands.object_pose.params.tasks=[repose]",
             "env.commands.object_pose.params.range_scale=0.0",
-            "env.events.hands_on_object={func: ResetHandsOnObject, mode: reset, "
-            f"params: {{fraction: 1.0, lift: {lift}}}}}"]
+            # Only fraction and lift: the grip (squeeze) stays the task's.
+            "env.events.hands_on_object.params.fraction=1.0",
+            f"env.events.hands_on_object.params.lift={lift}"]
 
 
 def time_up(in_air: torch.Tensor, dt: float) -> torch.Tensor:

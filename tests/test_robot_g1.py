@@ -170,6 +170,38 @@ def test_arm_gains_from_armature():
             assert m.actuator(n).gainprm[0] >= 100.0
 
 
+
+def test_damped_arms_are_critically_damped_on_their_own_inertia():
+    """g1_arms_damped: kd = 2 sqrt(kp M_ii) on the joint-space inertia at the default pose (damping
+    ratio 1 within 15%), where g1_arms' rotor-only kd leaves the shoulders ringing (ratio < 0.2);
+    everything else is g1_arms'."""
+    base, damped = load_robot_cfg("g1_arms"), load_robot_cfg("g1_arms_damped")
+    m = _compile(damped)
+    data = mujoco.MjData(m)
+    data.qpos[3] = 1.0
+    data.qpos[7:] = default_qpos(damped, m)
+    mujoco.mj_forward(m, data)
+    inertia = np.zeros((m.nv, m.nv))
+    mujoco.mj_fullM(m, data, inertia)
+    m_base = _compile(base)
+    for side in SIDES:
+        for part in ARM:
+            dof = m.jnt_dofadr[m.joint(f"{side}_{part}_joint").id]
+            kp, kd = m.actuator(f"{side}_{part}").gainprm[0], -m.actuator(f"{side}_{part}").biasprm[2]
+            assert kp == m_base.actuator(f"{side}_{part}").gainprm[0]
+            ratio = kd / (2 * np.sqrt(kp * inertia[dof, dof]))
+            assert 0.85 <= ratio <= 1.15, (side, part, ratio)
+            if part.startswith("shoulder_p") or part.startswith("shoulder_r"):
+                kd_base = -m_base.actuator(f"{side}_{part}").biasprm[2]
+                assert kd_base / (2 * np.sqrt(kp * inertia[dof, dof])) < 0.2
+    legs = [n for n in NAMES if _part(n) not in ARM]
+    for n in legs:
+        assert np.allclose(m.actuator(n).gainprm[:3], m_base.actuator(n).gainprm[:3])
+        assert np.allclose(m.actuator(n).biasprm[:3], m_base.actuator(n).biasprm[:3])
+    assert (damped.init_pos, damped.default_joint_pos, damped.end_effectors, damped.integrator) == \
+        (base.init_pos, base.default_joint_pos, base.end_effectors, base.integrator)
+
+
 def _stand(cfg, seconds: float = 3.0):
     m = _compile(cfg)
     data = mujoco.MjData(m)
