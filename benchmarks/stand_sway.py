@@ -8,6 +8,13 @@ target a policy or a script aims at in the world frame.
 
 Prints, per time, the pelvis's forward offset and pitch and the left hand's distance from its
 target; then the pelvis's largest offset and its oscillation over the last second.
+
+``--rest`` instead leaves every actuator at its default target and the object out of reach, and
+steps plain MuJoCo on the env's own model (the task's time step, solver and cone) for ``--seconds``:
+it prints the joint speeds (rms, rad/s) of the arms, of the legs and waist, and the base's turn
+rate over the last two thirds. A stand that never comes to rest moves the hands with it.
+
+    python benchmarks/stand_sway.py --rest [env.scene.robot=g1_arms_damped] [env.sim.dt=0.002]
 """
 
 from __future__ import annotations
@@ -48,12 +55,56 @@ def stand_sway(task: str = "Humanoid-Bimanual", overrides: tuple[str, ...] = (),
             "step_dt": np.array(env.step_dt)}
 
 
+def stand_rest(task: str = "Humanoid-Bimanual", overrides: tuple[str, ...] = (), seconds: float = 6.0) -> dict[str, float]:
+    """Step the stand at its default targets, the object 3 m away, in plain MuJoCo on the env's
+    model for ``seconds``; rms joint speeds (rad/s) of the arms and of the other joints, and the
+    base's angular speed, over the last two thirds."""
+    import re
+
+    from contact_explicit.rl.runner import make_env
+    from contact_explicit.tasks import load_task
+
+    env = make_env(load_task(task, list(overrides)), device="cpu", verbose=False)
+    m = env.sim.mj_model  # the task's options (time step, solver, cone) are set on it
+    d = mujoco.MjData(m)
+    d.qpos[:] = env.sim.qpos[0].numpy()
+    d.qvel[:] = 0.0
+    free = [j for j in range(m.njnt) if m.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE]
+    base = m.body(env.robot.cfg.base_body).id
+    for j in free:
+        if m.jnt_bodyid[j] != base:
+            d.qpos[m.jnt_qposadr[j]] += 3.0
+    hinges = [j for j in range(m.njnt) if m.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE]
+    arm = [m.jnt_dofadr[j] for j in hinges if re.search("shoulder|elbow|wrist", m.joint(j).name)]
+    other = [m.jnt_dofadr[j] for j in hinges if not re.search("shoulder|elbow|wrist", m.joint(j).name)]
+    base_dof = m.jnt_dofadr[next(j for j in free if m.jnt_bodyid[j] == base)]
+    d.ctrl[:] = d.qpos[m.jnt_qposadr[m.actuator_trnid[:, 0]]]
+    n = int(round(seconds / m.opt.timestep))
+    arm_v, other_v, turn = [], [], []
+    for i in range(n):
+        mujoco.mj_step(m, d)
+        if i >= n // 3:
+            arm_v.append(d.qvel[arm].copy()); other_v.append(d.qvel[other].copy())
+            turn.append(d.qvel[base_dof + 3: base_dof + 6].copy())
+    rms = lambda x: float(np.sqrt(np.mean(np.square(x))))  # noqa: E731
+    return {"arms": rms(arm_v), "legs_waist": rms(other_v), "base_turn": rms(turn), "dt": float(m.opt.timestep)}
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--task", default="Humanoid-Bimanual")
     p.add_argument("--steps", type=int, default=150, help="env steps to follow (50 per second)")
+    p.add_argument("--rest", action="store_true", help="no arm motion: how far the stand is from rest")
+    p.add_argument("--seconds", type=float, default=6.0, help="with --rest: simulated time (default 6 s)")
     p.add_argument("overrides", nargs="*", help="config overrides key.path=value")
     args = p.parse_args(argv)
+    if args.rest:
+        r = stand_rest(args.task, tuple(args.overrides), args.seconds)
+        print(f"{args.task} {' '.join(args.overrides)}: at the default targets, dt {r['dt']} s, "
+              f"last {2 * args.seconds / 3:.1f} s of {args.seconds:.1f}")
+        print(f"rms joint speed (rad/s): arms {r['arms']:.4f}, legs and waist {r['legs_waist']:.4f}; "
+              f"base turn rate {r['base_turn']:.4f}")
+        return 0
     out = stand_sway(args.task, tuple(args.overrides), args.steps)
     dt = float(out["step_dt"])
     print(f"{args.task} {' '.join(args.overrides)}: hands to 5 cm outside the box's side faces")
