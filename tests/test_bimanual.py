@@ -927,7 +927,7 @@ def test_hand_spread_quantiles_and_report(tmp_path):
     # The hands start in the air at the default pose, beside the pelvis and below the shoulders.
     assert r["hands_off_samples"] > 0 and 0.1 < r["hand_side_m"]["q50"] < 0.4 and 0.6 < r["hand_top_m"]["q50"] < 1.2, r
     assert r["base_back_m_min"] <= 0.0 and r["base_drop_m_min"] <= 0.0 and r["falls"] == 0, r
-    assert r["hands_on_samples"] == 0 and math.isnan(r["press_down_n"]["q50"]), r   # not on the box yet
+    assert r["hands_on_samples"] == 0 and r["press_down_n"]["q50"] is None, r   # not on the box yet (NaN is written as null)
     # Episodes that start with the hands on the box (repose, held at rest): every step counts.
     assert hand_spread.main(["--checkpoint", "checkpoints/Humanoid-Bimanual.pt", "--num_envs", "2", "--steps", "6",
                              "--skip", "0", "--lookback", "4", "--json", str(out),
