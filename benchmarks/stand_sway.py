@@ -20,6 +20,7 @@ rate over the last two thirds. A stand that never comes to rest moves the hands 
 from __future__ import annotations
 
 import argparse
+import re
 import sys
 from pathlib import Path
 
@@ -59,8 +60,6 @@ def stand_rest(task: str = "Humanoid-Bimanual", overrides: tuple[str, ...] = (),
     """Step the stand at its default targets, the object 3 m away, in plain MuJoCo on the env's
     model for ``seconds``; rms joint speeds (rad/s) of the arms and of the other joints, and the
     base's angular speed, over the last two thirds."""
-    import re
-
     from contact_explicit.rl.runner import make_env
     from contact_explicit.tasks import load_task
 

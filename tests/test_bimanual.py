@@ -505,6 +505,20 @@ def test_the_stand_holds_the_pelvis_while_the_arms_reach_out():
     assert out["hand_error"][-1].max() < 0.025, out["hand_error"][-1]
 
 
+
+def test_the_stand_comes_to_rest_on_damped_arms_or_a_shorter_step():
+    # At its default targets the stand of g1_arms keeps moving at the task's 5 ms step (its arms
+    # are damped for the rotor alone); critically damped arms or a 2 ms step bring it to rest.
+    from stand_sway import stand_rest
+
+    ringing = stand_rest("Humanoid-Bimanual", seconds=3.0)
+    damped = stand_rest("Humanoid-Bimanual", ("env.scene.robot=g1_arms_damped",), seconds=3.0)
+    short = stand_rest("Humanoid-Bimanual", ("env.sim.dt=0.002",), seconds=3.0)
+    assert ringing["dt"] == 0.005 and short["dt"] == 0.002
+    assert ringing["arms"] > 0.05 and ringing["legs_waist"] > 0.02, ringing
+    assert damped["arms"] < ringing["arms"] / 4 and damped["legs_waist"] < ringing["legs_waist"] / 4, damped
+    assert short["arms"] < 1e-3 and short["legs_waist"] < 1e-3, short
+
 def test_a_lift_on_the_hands_above_the_centre_of_mass_stays_level():
     # Two point grips let the box swing about the line through them. Squeezed 4 cm into the side
     # faces at the repose grip (4 cm above the centre) and lifted 12 cm by hand positions alone,
