@@ -148,6 +148,23 @@ def test_downward_force_penalty_counts_only_pressing_beyond_the_threshold(bimanu
     try:
         assert mterms.ee_downward_force(env).tolist() == pytest.approx([32.0, 0.0, 0.0, 20.0])
         assert mterms.ee_downward_force(env, threshold=10.0).tolist() == pytest.approx([20.0, 0.0, 0.0, 2.0])
+        # Only the repose envs (0 and 2 here) pay when the term names the task.
+        cmd = env.command_manager.get("object_pose")
+        saved_task = cmd.task.clone()
+        cmd.task.copy_(torch.tensor([0, 1, 0, 1]))
+        try:
+            assert mterms.ee_downward_force(env, command_name="object_pose", tasks=["repose"]).tolist() == \
+                pytest.approx([32.0, 0.0, 0.0, 0.0])
+            assert mterms.ee_downward_force(env, command_name="object_pose", tasks=["reorient"]).tolist() == \
+                pytest.approx([0.0, 0.0, 0.0, 20.0])
+            assert mterms.ee_downward_force(env, command_name="object_pose", tasks=["repose", "reorient"]).tolist() == \
+                pytest.approx([32.0, 0.0, 0.0, 20.0])
+            with pytest.raises(ConfigError, match=r"unknown task\(s\) \['lift'\].*valid: repose, reorient"):
+                mterms.ee_downward_force(env, command_name="object_pose", tasks=["lift"])
+            with pytest.raises(ConfigError, match="need a command_name"):
+                mterms.ee_downward_force(env, tasks=["repose"])
+        finally:
+            cmd.task.copy_(saved_task)
     finally:
         env.sim.sensordata[:, adr] = saved
 

@@ -115,8 +115,10 @@ env:
     impact: {func: ee_impact_force, weight: -0.01, params: {threshold: 50.0}}
     # Off (weight 0): the hands' press onto the table, N beyond 5 N per hand. Trained policies pin
     # the box down with 30-40 N instead of carrying it (docs/results.md, thirty-sixth session);
-    # e.g. env.rewards.press_down.weight=-0.02 to penalise that.
-    press_down: {func: ee_downward_force, weight: 0.0, params: {threshold: 5.0}}
+    # e.g. env.rewards.press_down.weight=-0.02 to penalise that. Repose envs only: penalised in
+    # every env, a policy lost its reorient turns within 50 iterations (thirty-eighth session).
+    press_down: {func: ee_downward_force, weight: 0.0,
+                 params: {threshold: 5.0, command_name: object_pose, tasks: [repose]}}
     termination: {func: is_terminated, weight: -100.0}
 
   terminations:

@@ -102,12 +102,38 @@ def ee_impact_force(env: "ManagerBasedRlEnv", threshold: float) -> torch.Tensor:
     return (env.robot.ee_contact_force.norm(dim=-1) - threshold).clamp(min=0.0).sum(dim=1)
 
 
-def ee_downward_force(env: "ManagerBasedRlEnv", threshold: float = 0.0) -> torch.Tensor:
+def ee_downward_force(env: "ManagerBasedRlEnv", threshold: float = 0.0, command_name: str | None = None,
+                      tasks: list[str] | None = None) -> torch.Tensor:
     """Downward force (N) each end-effector presses with beyond ``threshold``, summed over them,
     (num_envs,). A grip that presses an object onto its support holds the contact robustly without
     lifting it; penalised, the hands must carry the object's weight to hold it (docs/results.md,
-    thirty-sixth session)."""
-    return (-env.robot.ee_contact_force[..., 2] - threshold).clamp(min=0.0).sum(dim=1)
+    thirty-sixth session). With ``tasks`` (names of the task groups of command ``command_name``,
+    e.g. ``[repose]`` of a BimanualObjectCommand) only the envs running one of them count: a
+    reorient turn on the table may press the box, and penalised there it was lost (docs/results.md,
+    thirty-eighth session)."""
+    force = (-env.robot.ee_contact_force[..., 2] - threshold).clamp(min=0.0).sum(dim=1)
+    if tasks is None:
+        return force
+    return force * task_mask(env, command_name, tasks)
+
+
+def task_mask(env: "ManagerBasedRlEnv", command_name: str | None, tasks: list[str]) -> torch.Tensor:
+    """(num_envs,) float, 1 where the env runs one of ``tasks``, by the ``eval_groups()`` (each env's
+    group index, group names) of command ``command_name``."""
+    if command_name is None:
+        raise ConfigError(f"tasks {list(tasks)} need a command_name: the command whose tasks they are")
+    command = env.command_manager.get(command_name)
+    groups = getattr(command, "eval_groups", None)
+    if groups is None:
+        raise ConfigError(f"command '{command_name}' ({type(command).__name__}) has no task groups")
+    group, names = groups()
+    unknown = [t for t in tasks if t not in names]
+    if unknown:
+        raise ConfigError(f"unknown task(s) {unknown} of command '{command_name}'; valid: {', '.join(names)}")
+    mask = group == names.index(tasks[0])
+    for name in tasks[1:]:
+        mask = mask | (group == names.index(name))
+    return mask.float()
 
 
 # Terminations --------------------------------------------------------------------------
