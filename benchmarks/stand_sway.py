@@ -20,7 +20,6 @@ rate over the last two thirds. A stand that never comes to rest moves the hands 
 from __future__ import annotations
 
 import argparse
-import re
 import sys
 from pathlib import Path
 
@@ -30,7 +29,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from scripted_lift import ScriptedHands  # noqa: E402
+from scripted_lift import ScriptedHands, driven_joints  # noqa: E402
 
 
 def stand_sway(task: str = "Humanoid-Bimanual", overrides: tuple[str, ...] = (), steps: int = 150) -> dict[str, np.ndarray]:
@@ -73,9 +72,10 @@ def stand_rest(task: str = "Humanoid-Bimanual", overrides: tuple[str, ...] = (),
     for j in free:
         if m.jnt_bodyid[j] != base:
             d.qpos[m.jnt_qposadr[j]] += 3.0
+    driven = set(driven_joints(env))  # the arms, as the policy's action term drives them
     hinges = [j for j in range(m.njnt) if m.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE]
-    arm = [m.jnt_dofadr[j] for j in hinges if re.search("shoulder|elbow|wrist", m.joint(j).name)]
-    other = [m.jnt_dofadr[j] for j in hinges if not re.search("shoulder|elbow|wrist", m.joint(j).name)]
+    arm = [m.jnt_dofadr[j] for j in hinges if j in driven]
+    other = [m.jnt_dofadr[j] for j in hinges if j not in driven]
     base_dof = m.jnt_dofadr[next(j for j in free if m.jnt_bodyid[j] == base)]
     d.ctrl[:] = d.qpos[m.jnt_qposadr[m.actuator_trnid[:, 0]]]
     n = int(round(seconds / m.opt.timestep))
