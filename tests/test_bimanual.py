@@ -132,6 +132,20 @@ def test_pose_errors_and_reward_on_hand_set_targets(bimanual_env):
     assert torch.allclose(cmd.rot_error, torch.full((4,), 0.3), atol=1e-4)
     r = mterms.object_pose_tracking(env, "object_pose", c_pos=0.02, eps_pos=0.02, c_rot=0.1, eps_rot=0.1)
     assert torch.allclose(r, torch.full((4,), 0.02 / 0.07 + 0.1 / 0.4), atol=1e-4)
+    # Per task: two terms with their own constants, each paid only in its task's envs.
+    saved_task = cmd.task.clone()
+    cmd.task.copy_(torch.tensor([0, 1, 1, 0]))                  # repose, reorient, reorient, repose
+    try:
+        repose = mterms.object_pose_tracking(env, "object_pose", c_pos=0.15, eps_pos=0.05, c_rot=0.3,
+                                             eps_rot=0.3, tasks=["repose"])
+        reorient = mterms.object_pose_tracking(env, "object_pose", c_pos=0.05, eps_pos=0.05, c_rot=0.3,
+                                               eps_rot=0.3, tasks=["reorient"])
+        assert repose.tolist() == pytest.approx([0.15 / 0.1 + 0.3 / 0.6, 0.0, 0.0, 0.15 / 0.1 + 0.3 / 0.6], abs=1e-3)
+        assert reorient.tolist() == pytest.approx([0.0, 0.05 / 0.1 + 0.3 / 0.6, 0.05 / 0.1 + 0.3 / 0.6, 0.0], abs=1e-3)
+        with pytest.raises(ConfigError, match=r"unknown task\(s\) \['turn'\].*valid: repose, reorient"):
+            mterms.object_pose_tracking(env, "object_pose", 0.05, 0.05, 0.3, 0.3, tasks=["turn"])
+    finally:
+        cmd.task.copy_(saved_task)
 
 
 def test_downward_force_penalty_counts_only_pressing_beyond_the_threshold(bimanual_env):

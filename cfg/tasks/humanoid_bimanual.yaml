@@ -101,7 +101,10 @@ env:
     # c = eps = 0.02; weight 2 lifts that above the noise of the hold and regulariser terms.
     # c_rot = eps_rot = 0.3 rather than 0.1: a first lift tilts the box a little, and under the
     # sharper 0.1 / (0.1 + dtheta) those few hundredths of a radian cost more than the lift earns
-    # (benchmarks/scripted_lift.py; docs/results.md, tenth session).
+    # (benchmarks/scripted_lift.py; docs/results.md, tenth session). With params.tasks (e.g.
+    # [repose]) the term pays only in those envs, so a second term can give the other task its own
+    # constants: a reorient turn shifts the box 3 cm, which c_pos 0.15 punishes more than the turn
+    # earns (thirty-ninth session).
     object_pose: {func: object_pose_tracking, weight: 2.0,
                   params: {command_name: object_pose, c_pos: 0.05, eps_pos: 0.05, c_rot: 0.3, eps_rot: 0.3}}
     reach: {func: contact_reach, weight: 1.0, params: {command_name: object_pose, sigma: 0.2}}

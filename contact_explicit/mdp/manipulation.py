@@ -91,10 +91,17 @@ def object_size(env: "ManagerBasedRlEnv", object_name: str = "object") -> torch.
 
 
 def object_pose_tracking(env: "ManagerBasedRlEnv", command_name: str, c_pos: float, eps_pos: float,
-                         c_rot: float, eps_rot: float) -> torch.Tensor:
-    """The paper's pose reward: c_pos / (eps_pos + dp) + c_rot / (eps_rot + dtheta)."""
+                         c_rot: float, eps_rot: float, tasks: list[str] | None = None) -> torch.Tensor:
+    """The paper's pose reward: c_pos / (eps_pos + dp) + c_rot / (eps_rot + dtheta), (num_envs,).
+    With ``tasks`` (task groups of command ``command_name``) only the envs running one of them
+    count, so that two terms can weigh position and rotation differently per task: a repose
+    target is mostly a position in the air, a reorient turn a rotation in place (docs/results.md,
+    thirty-ninth session)."""
     cmd = _pose_cmd(env, command_name)
-    return c_pos / (eps_pos + cmd.pos_error) + c_rot / (eps_rot + cmd.rot_error)
+    reward = c_pos / (eps_pos + cmd.pos_error) + c_rot / (eps_rot + cmd.rot_error)
+    if tasks is None:
+        return reward
+    return reward * task_mask(env, command_name, tasks)
 
 
 def ee_impact_force(env: "ManagerBasedRlEnv", threshold: float) -> torch.Tensor:
