@@ -79,7 +79,7 @@ def main(argv: list[str] | None = None) -> int:
     task.env.curriculum = {}   # the stage is set by range_scale above
     torch.manual_seed(task.seed)
     env = make_env(task, device=args.device, verbose=False)
-    policy = None if args.hold else load_policy(env, task, args.checkpoint)[1]
+    runner, policy = (None, None) if args.hold else load_policy(env, task, args.checkpoint)
     obj, cmd = env.objects["object"], env.command_manager.terms["object_pose"]
     obs = env.reset()
     if policy is not None:
@@ -117,7 +117,10 @@ def main(argv: list[str] | None = None) -> int:
     in_air = torch.stack(in_air)                             # (steps, num_envs)
     held = time_up(in_air, env.step_dt)
     rates = {name: float(total) / args.steps for name, total in rates.items()}   # weighted, per second
-    result = {"checkpoint": "hold" if args.hold else str(args.checkpoint), "lift": args.lift, "noise": args.noise,
+    # The training iteration identifies a checkpoint whose path was a scratch file (GPU runs).
+    result = {"checkpoint": "hold" if args.hold else str(args.checkpoint),
+              "iteration": None if runner is None else runner.current_learning_iteration,
+              "lift": args.lift, "noise": args.noise,
               "num_envs": args.num_envs, "steps": args.steps, "overrides": args.overrides, "per_step": lines,
               "time_up_s_mean": float(held.mean()), "time_up_s_median": float(held.median()),
               "in_air_share": float(in_air.float().mean()),

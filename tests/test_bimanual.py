@@ -940,7 +940,7 @@ def test_held_lift_scripted_hold_keeps_the_box_up_and_reports_its_reward_by_term
     out = tmp_path / "hold.json"
     assert held_lift.main(["--hold", "--num_envs", "2", "--steps", "30", "--json", str(out)]) == 0
     result = json.loads(out.read_text())
-    assert result["checkpoint"] == "hold" and result["in_air_share"] == 1.0, result
+    assert result["checkpoint"] == "hold" and result["iteration"] is None and result["in_air_share"] == 1.0, result
     rates = result["reward_rate_by_term"]
     # Both hands hold the box 5 cm up at the first stage's target: hold pays ~2 per hand (alpha_hold 1,
     # hands on their points), the pose reward 2 x (c_pos / (eps_pos + dp) + c_rot / (eps_rot + dtheta))
@@ -948,6 +948,16 @@ def test_held_lift_scripted_hold_keeps_the_box_up_and_reports_its_reward_by_term
     assert rates["hold"] > 3.0 and rates["object_pose"] > 3.0 and rates["reach"] == 0.0 and rates["detach"] == 0.0, rates
     assert result["reward_rate"] == pytest.approx(sum(rates.values()))
     assert result["per_step"][0]["pos_error"] < 0.01 and result["per_step"][0]["rot_error"] < 0.05, result["per_step"][0]
+
+
+def test_held_lift_records_the_checkpoints_training_iteration(tmp_path):
+    import held_lift
+
+    ckpt = "checkpoints/Humanoid-Bimanual-pmask-it1683.pt"
+    out = tmp_path / "policy.json"
+    assert held_lift.main(["--checkpoint", ckpt, "--num_envs", "2", "--steps", "3", "--json", str(out)]) == 0
+    saved = torch.load(ckpt, map_location="cpu", weights_only=False)["iter"]
+    assert saved > 0 and json.loads(out.read_text())["iteration"] == saved
 
 
 def test_held_lift_noise_shakes_the_light_scripted_grip_loose(tmp_path):
