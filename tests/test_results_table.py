@@ -1,4 +1,4 @@
-"""benchmarks/results_table.py: per-group rows from play.py's JSON metrics."""
+"""benchmarks/results_table.py and reward_rates.py: tables from play.py's JSON metrics."""
 
 from __future__ import annotations
 
@@ -70,3 +70,28 @@ def test_tb_export_merges_resumed_runs_into_a_csv_and_a_table(tmp_path, capsys):
     with pytest.raises(SystemExit):
         tb_export.main([str(csv_path), "--at", "1", "--columns", "Loss/value_function"])
     assert "unknown column(s) ['Loss/value_function']" in capsys.readouterr().err
+
+
+def test_reward_rates_side_by_side_with_totals(tmp_path, capsys):
+    import reward_rates
+
+    a = {"Episode_Reward/hold": 1.0, "Episode_Reward/pose": 2.5, "Metrics/object_pose/hamming_distance": 0.1}
+    b = {"Episode_Reward/hold": 2.0, "Episode_Reward/bonus": -0.25}
+    empty = {"Episode_Reward/hold": None}   # no finished episode: play.py writes null
+    assert reward_rates.reward_rates(a) == {"hold": 1.0, "pose": 2.5}
+    assert reward_rates.total({"hold": 1.0, "pose": 2.5}) == 3.5 and reward_rates.total({"hold": None}) is None
+    paths = []
+    for name, metrics in (("a", a), ("b", b), ("empty", empty)):
+        paths.append(tmp_path / f"{name}.json")
+        paths[-1].write_text(json.dumps({"metrics": metrics}))
+    assert reward_rates.main([str(p) for p in paths]) == 0
+    out = capsys.readouterr().out.splitlines()
+    # A term that an evaluation's reward lacks pays it nothing.
+    assert out[0] == "| term | a | b | empty |"
+    assert out[2:] == ["| hold | 1.000 | 2.000 | - |", "| pose | 2.500 | 0.000 | 0.000 |",
+                       "| bonus | 0.000 | -0.250 | 0.000 |", "| **total** | 3.500 | 1.750 | - |"]
+    # Not a play.py evaluation: a clear error naming the file.
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps({"metrics": {"hamming_distance": 0.1}}))
+    assert reward_rates.main([str(bad)]) == 2
+    assert "bad.json' has no Episode_Reward/* metrics" in capsys.readouterr().err
