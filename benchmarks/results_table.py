@@ -59,6 +59,21 @@ def fmt(value: float | None) -> str:
     return f"{value:.0f}" if float(value).is_integer() and abs(value) >= 1 else f"{value:.4f}"
 
 
+def load_metrics(path: str | Path) -> dict:
+    """The ``metrics`` mapping of a ``play.py --json`` file; ValueError naming the file otherwise."""
+    path = Path(path)
+    if not path.is_file():
+        raise ValueError(f"no such file: '{path}'")
+    try:
+        data = json.loads(path.read_text())
+    except ValueError as e:
+        raise ValueError(f"'{path}' is not JSON ({e})") from None
+    metrics = data.get("metrics") if isinstance(data, dict) else None
+    if not isinstance(metrics, dict):
+        raise ValueError(f"'{path}' has no 'metrics' mapping: is it a play.py --json file?")
+    return metrics
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("json", type=Path)
@@ -66,12 +81,10 @@ def main(argv=None) -> int:
                    help="comma-separated metric names (default: contact-goal metrics, and object-pose errors "
                         "when the evaluation has them)")
     args = p.parse_args(argv)
-    if not args.json.is_file():
-        p.error(f"no such file: '{args.json}'")
-    data = json.loads(args.json.read_text())
-    metrics = data.get("metrics")
-    if not isinstance(metrics, dict):
-        p.error(f"'{args.json}' has no 'metrics' mapping: is it a play.py --json file?")
+    try:
+        metrics = load_metrics(args.json)
+    except ValueError as e:
+        p.error(str(e))
     default = OBJECT_METRICS if "object_pos_error" in metrics else DEFAULT_METRICS
     # The defaults leave out what an older evaluation lacks (e.g. the goal streak metrics).
     names = [m for m in args.metrics.split(",") if m] if args.metrics else [m for m in default if m in metrics]

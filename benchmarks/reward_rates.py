@@ -15,9 +15,11 @@ without any, play.py writes null and the column shows "-".
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from results_table import load_metrics  # noqa: E402
 
 PREFIX = "Episode_Reward/"
 
@@ -39,7 +41,10 @@ def table(columns: dict[str, dict[str, float | None]]) -> str:
     terms: list[str] = []
     for rates in columns.values():
         terms += [t for t in rates if t not in terms]
-    fmt = lambda v: "-" if v is None else f"{v:.3f}"
+
+    def fmt(value: float | None) -> str:
+        return "-" if value is None else f"{value:.3f}"
+
     lines = ["| term | " + " | ".join(columns) + " |", "|---|" + "---:|" * len(columns)]
     for term in terms:
         lines.append(f"| {term} | " + " | ".join(fmt(rates.get(term, 0.0)) for rates in columns.values()) + " |")
@@ -54,9 +59,9 @@ def main(argv: list[str] | None = None) -> int:
     columns = {}
     for path in args.evaluations:
         try:
-            metrics = json.loads(Path(path).read_text())["metrics"]
-        except (OSError, ValueError, KeyError) as e:
-            print(f"error: '{path}' is not a play.py --json file with 'metrics' ({e})", file=sys.stderr)
+            metrics = load_metrics(path)
+        except ValueError as e:
+            print(f"error: {e}", file=sys.stderr)
             return 2
         rates = reward_rates(metrics)
         if not rates:

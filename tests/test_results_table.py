@@ -95,3 +95,15 @@ def test_reward_rates_side_by_side_with_totals(tmp_path, capsys):
     bad.write_text(json.dumps({"metrics": {"hamming_distance": 0.1}}))
     assert reward_rates.main([str(bad)]) == 2
     assert "bad.json' has no Episode_Reward/* metrics" in capsys.readouterr().err
+
+
+def test_both_tables_reject_a_file_that_is_not_an_evaluation(tmp_path, capsys):
+    import reward_rates
+
+    text = tmp_path / "notes.json"
+    text.write_text("not json")
+    assert reward_rates.main([str(text)]) == 2
+    assert "notes.json' is not JSON" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        results_table.main([str(tmp_path / "missing.json")])
+    assert "no such file: '" in capsys.readouterr().err
