@@ -132,6 +132,7 @@ def main(argv=None) -> int:
     p.add_argument("--bins", type=float, nargs="+", default=[-67.5, -45.0, -22.5, 0.0, 22.5],
                    help="edges of the start-offset bins (degrees); config overrides go before this option")
     p.add_argument("--device", default="auto")
+    p.add_argument("--json", default=None, metavar="FILE", help="also write the table's figures to FILE")
     p.add_argument("overrides", nargs="*", help="config overrides key.path=value")
     args = p.parse_args(argv)
     if args.reach:
@@ -205,6 +206,22 @@ def main(argv=None) -> int:
     shares = ", ".join(f"{n} extra {float(extra[e] / counted):.3f} missing {float(missing[e] / counted):.3f}"
                        for e, n in enumerate(robot.ee_names))
     print(f"contact-plan deviation per hand (share of env steps): {shares}")
+    if args.json:
+        from contact_explicit.utils.io import write_json
+
+        def summary(r: torch.Tensor) -> dict:
+            return {"holds": int(r.shape[0]), "made_share": float(r[:, 1].mean()),
+                    "turn_deg": math.degrees(float(r[:, 2].mean())), "hold_s": float(r[:, 3].mean()),
+                    "to_goal_at_start_m": {n: float(r[:, 4 + e].mean()) for e, n in enumerate(robot.ee_names)}}
+
+        bins = [{"start_offset_deg": [lo, hi], **summary(rows[(deg >= lo) & (deg < hi)])}
+                for lo, hi in zip(edges[:-1], edges[1:]) if ((deg >= lo) & (deg < hi)).any()]
+        write_json(args.json, {"task": task.name, "checkpoint": str(args.checkpoint), "num_envs": args.num_envs,
+                               "steps": args.steps, "overrides": args.overrides,
+                               "reorient_angle_deg": math.degrees(cmd.params.reorient_angle),
+                               "rot_threshold": cmd.params.rot_threshold, "all": summary(rows), "by_start_offset": bins,
+                               "plan_deviation": {n: {"extra": float(extra[e] / counted), "missing": float(missing[e] / counted)}
+                                                  for e, n in enumerate(robot.ee_names)}})
     return 0
 
 

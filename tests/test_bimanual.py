@@ -640,6 +640,18 @@ def test_reach_survey_reports_shares_and_rejects_unknown_terms(capsys):
     assert "has no action term 'legs'; it has: arms" in capsys.readouterr().err
 
 
+def test_error_axes_split_a_rotation_into_its_axis_components():
+    from repose_error_axes import rotation_vector
+
+    # 0.3 rad about y, 0.5 rad about -x, and a turn past pi, which is the shorter one the other way.
+    q = torch.stack([quat_from_euler_xyz(torch.tensor(0.0), torch.tensor(0.3), torch.tensor(0.0)),
+                     quat_from_euler_xyz(torch.tensor(-0.5), torch.tensor(0.0), torch.tensor(0.0)),
+                     quat_from_euler_xyz(torch.tensor(0.0), torch.tensor(0.0), torch.tensor(4.0)),
+                     torch.tensor([1.0, 0.0, 0.0, 0.0])])
+    expected = torch.tensor([[0.0, 0.3, 0.0], [-0.5, 0.0, 0.0], [0.0, 0.0, 4.0 - 2 * math.pi], [0.0, 0.0, 0.0]])
+    assert torch.allclose(rotation_vector(q), expected, atol=1e-5)
+
+
 def test_reorient_hold_log_records_only_holds_seen_from_start_to_end():
     from reorient_turns import HoldLog, wrap
 
@@ -656,6 +668,21 @@ def test_reorient_hold_log_records_only_holds_seen_from_start_to_end():
     assert rows.shape == (1, 6)
     assert torch.allclose(rows[0], torch.tensor([0.1, 1.0, 0.7, 0.5, 0.01, 0.02]))
     assert not log.open.any()
+
+
+def test_reorient_turns_json_holds_the_printed_table(tmp_path, capsys):
+    import reorient_turns
+
+    out = tmp_path / "turns.json"
+    # The task's checkpoint turns the box in nearly every hold (docs/results.md); 4 s give each env one or two.
+    assert reorient_turns.main(["--task", "Humanoid-Bimanual", "--checkpoint", "checkpoints/Humanoid-Bimanual.pt",
+                                "--num_envs", "4", "--steps", "200", "--device", "cpu", "--json", str(out)]) == 0
+    result = json.loads(out.read_text())
+    printed = next(line.split() for line in capsys.readouterr().out.splitlines() if line.strip().startswith("all "))
+    assert result["all"]["holds"] == int(printed[1]) >= 2
+    assert sum(b["holds"] for b in result["by_start_offset"]) == result["all"]["holds"]
+    assert result["all"]["made_share"] > 0.5 and 20.0 < result["all"]["turn_deg"] < 70.0
+    assert set(result["plan_deviation"]) == {"LH", "RH"}
 
 
 def test_scripted_lift_report(capsys):
@@ -990,3 +1017,16 @@ def test_hand_spread_quantiles_and_report(tmp_path):
                              "env.events.hands_on_object.params.fraction=1.0"]) == 0
     r = json.loads(out.read_text())
     assert r["hands_on_samples"] > 0 and 0.0 <= r["press_down_n"]["q10"] <= r["press_down_n"]["q99"] < 500.0, r
+
+
+def test_error_axes_put_a_yaw_target_on_the_vertical_axis(tmp_path):
+    import repose_error_axes
+
+    # Targets turned about the vertical only; the task's checkpoint keeps the box upright on the
+    # table (it does not lift it, docs/results.md), so the error lies about the box's z axis.
+    out = tmp_path / "axes.json"
+    assert repose_error_axes.main(["--checkpoint", "checkpoints/Humanoid-Bimanual.pt", "--num_envs", "4", "--steps", "100",
+                                   "--json", str(out),
+                                   "env.commands.object_pose.params.rot_range={roll: [0.0, 0.0], pitch: [0.0, 0.0], yaw: [-0.6, 0.6]}"]) == 0
+    x, y, z = json.loads(out.read_text())["mean_abs_rotvec_xyz"]
+    assert 0.1 < z < 0.6 and max(x, y) < z / 2, (x, y, z)

@@ -99,9 +99,7 @@ def object_pose_tracking(env: "ManagerBasedRlEnv", command_name: str, c_pos: flo
     thirty-ninth session)."""
     cmd = _pose_cmd(env, command_name)
     reward = c_pos / (eps_pos + cmd.pos_error) + c_rot / (eps_rot + cmd.rot_error)
-    if tasks is None:
-        return reward
-    return reward * task_mask(env, command_name, tasks)
+    return _only_in_tasks(env, reward, command_name, tasks)
 
 
 def ee_impact_force(env: "ManagerBasedRlEnv", threshold: float) -> torch.Tensor:
@@ -119,9 +117,13 @@ def ee_downward_force(env: "ManagerBasedRlEnv", threshold: float = 0.0, command_
     reorient turn on the table may press the box, and penalised there it was lost (docs/results.md,
     thirty-eighth session)."""
     force = (-env.robot.ee_contact_force[..., 2] - threshold).clamp(min=0.0).sum(dim=1)
-    if tasks is None:
-        return force
-    return force * task_mask(env, command_name, tasks)
+    return _only_in_tasks(env, force, command_name, tasks)
+
+
+def _only_in_tasks(env: "ManagerBasedRlEnv", value: torch.Tensor, command_name: str | None,
+                   tasks: list[str] | None) -> torch.Tensor:
+    """``value`` (num_envs,) where the env runs one of ``tasks``, 0 elsewhere; all of it without ``tasks``."""
+    return value if tasks is None else value * task_mask(env, command_name, tasks)
 
 
 def task_mask(env: "ManagerBasedRlEnv", command_name: str | None, tasks: list[str]) -> torch.Tensor:

@@ -1,0 +1,94 @@
+"""About which of the box's own axes a repose policy's rotation error lies.
+
+Rolls a Humanoid-Bimanual policy out on repose only (noise-free) and splits the rotation from the
+target to the box, as a rotation vector in the box's frame, into its components about the box's
+x (forward), y (the line through the repose grips: the hands hold the +-y faces) and z (up) axes.
+Two point grips cannot turn the box about y except through torsional friction, so a large y
+component says the grip, not the policy's reach, limits the rotation error. Mean |component|
+over all env steps after the first 50, and over the steps with the box in the air.
+
+    python benchmarks/repose_error_axes.py --checkpoint CKPT --num_envs 32 --steps 500 \
+        env.actions.arms.params.gravity_compensation=true env.scene.robot=g1_arms_damped
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import torch
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+WARMUP_STEPS = 50
+
+
+def rotation_vector(q: torch.Tensor) -> torch.Tensor:
+    """Axis times angle (rad) of unit quaternions ``q`` (..., 4), w first, angle in [0, pi]."""
+    q = torch.where(q[..., :1] < 0, -q, q)             # the shorter of the two rotations
+    xyz = q[..., 1:]
+    sin_half = xyz.norm(dim=-1, keepdim=True)
+    angle = 2.0 * torch.atan2(sin_half, q[..., :1])
+    return torch.where(sin_half > 1e-9, xyz / sin_half.clamp_min(1e-9) * angle, 2.0 * xyz)
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--checkpoint", required=True, help="a Humanoid-Bimanual checkpoint")
+    p.add_argument("--task", default="Humanoid-Bimanual")
+    p.add_argument("--num_envs", type=int, default=32)
+    p.add_argument("--steps", type=int, default=500, help="env steps to roll out (default 500, 10 s)")
+    p.add_argument("--device", default="cpu")
+    p.add_argument("--json", default=None, metavar="FILE", help="also write the figures to FILE")
+    p.add_argument("overrides", nargs="*", help="config overrides key=value")
+    args = p.parse_args(argv)
+    if args.steps <= WARMUP_STEPS:
+        p.error(f"--steps must exceed the {WARMUP_STEPS} warm-up steps, got {args.steps}")
+
+    from contact_explicit.rl.runner import load_for_rollout
+    from contact_explicit.utils.config import ConfigError
+    from contact_explicit.utils.io import write_json
+    from contact_explicit.utils.math import quat_conjugate, quat_mul
+
+    try:   # the ranges as configured (no curriculum), as play.py evaluates them
+        _, env, policy = load_for_rollout(args.task, ["env.commands.object_pose.params.tasks=[repose]", *args.overrides],
+                                          args.checkpoint, args.num_envs, args.device, curricula=False)
+    except ConfigError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    obj, cmd = env.objects["object"], env.command_manager.terms["object_pose"]
+    obs = env.reset()
+    policy.reset()
+    total = torch.zeros(3, device=env.device)
+    total_air = torch.zeros(3, device=env.device)
+    steps_air = torch.zeros((), device=env.device)
+    with torch.inference_mode():
+        for t in range(args.steps):
+            obs, _, dones, _ = env.step(policy(obs))
+            policy.reset(dones)
+            if t < WARMUP_STEPS:
+                continue
+            # Target to box, in the box's frame: q_box = q_target * q_err.
+            err = rotation_vector(quat_mul(quat_conjugate(cmd.target_quat), obj.quat_w)).abs()   # (num_envs, 3)
+            up = (~obj.supported).float()
+            total += err.mean(dim=0)
+            total_air += (err * up[:, None]).sum(dim=0)
+            steps_air += up.sum()
+    n = args.steps - WARMUP_STEPS
+    mean_all = (total / n).tolist()
+    mean_air = (total_air / steps_air.clamp_min(1.0)).tolist()
+    air_share = float(steps_air) / (n * args.num_envs)
+    result = {"checkpoint": str(args.checkpoint), "num_envs": args.num_envs, "steps": args.steps,
+              "overrides": args.overrides, "in_air_share": air_share,
+              "mean_abs_rotvec_xyz": mean_all, "mean_abs_rotvec_xyz_in_air": mean_air}
+    print(f"rotation error about the box's x / y (grasp) / z axes, mean |component| (rad): "
+          f"all steps {mean_all[0]:.3f} / {mean_all[1]:.3f} / {mean_all[2]:.3f}; "
+          f"box in the air ({air_share:.2f} of the steps) {mean_air[0]:.3f} / {mean_air[1]:.3f} / {mean_air[2]:.3f}")
+    if args.json:
+        write_json(args.json, result)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
