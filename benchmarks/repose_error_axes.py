@@ -5,7 +5,8 @@ target to the box, as a rotation vector in the box's frame, into its components 
 x (forward), y (the line through the repose grips: the hands hold the +-y faces) and z (up) axes.
 Two point grips cannot turn the box about y except through torsional friction, so a large y
 component says the grip, not the policy's reach, limits the rotation error. Mean |component|
-over all env steps after the first 50, and over the steps with the box in the air.
+over all env steps after the first 50, and split into the steps with the box in the air and those
+with it on the table.
 
     python benchmarks/repose_error_axes.py --checkpoint CKPT --num_envs 32 --steps 500 \
         env.actions.arms.params.gravity_compensation=true env.scene.robot=g1_arms_damped
@@ -61,7 +62,7 @@ def main(argv: list[str] | None = None) -> int:
     obs = env.reset()
     policy.reset()
     total = torch.zeros(3, device=env.device)
-    total_air = torch.zeros(3, device=env.device)
+    total_air = torch.zeros(3, device=env.device)     # sums over the env steps with the box in the air
     steps_air = torch.zeros((), device=env.device)
     with torch.inference_mode():
         for t in range(args.steps):
@@ -75,16 +76,18 @@ def main(argv: list[str] | None = None) -> int:
             total += err.mean(dim=0)
             total_air += (err * up[:, None]).sum(dim=0)
             steps_air += up.sum()
-    n = args.steps - WARMUP_STEPS
+    n = (args.steps - WARMUP_STEPS) * args.num_envs    # env steps measured
+    total = total * args.num_envs                      # from means over envs to sums
     mean_all = (total / n).tolist()
     mean_air = (total_air / steps_air.clamp_min(1.0)).tolist()
-    air_share = float(steps_air) / (n * args.num_envs)
+    mean_table = ((total - total_air) / (n - steps_air).clamp_min(1.0)).tolist()
+    air_share = float(steps_air) / n
     result = {"checkpoint": str(args.checkpoint), "num_envs": args.num_envs, "steps": args.steps,
-              "overrides": args.overrides, "in_air_share": air_share,
-              "mean_abs_rotvec_xyz": mean_all, "mean_abs_rotvec_xyz_in_air": mean_air}
-    print(f"rotation error about the box's x / y (grasp) / z axes, mean |component| (rad): "
-          f"all steps {mean_all[0]:.3f} / {mean_all[1]:.3f} / {mean_all[2]:.3f}; "
-          f"box in the air ({air_share:.2f} of the steps) {mean_air[0]:.3f} / {mean_air[1]:.3f} / {mean_air[2]:.3f}")
+              "overrides": args.overrides, "in_air_share": air_share, "mean_abs_rotvec_xyz": mean_all,
+              "mean_abs_rotvec_xyz_in_air": mean_air, "mean_abs_rotvec_xyz_on_table": mean_table}
+    fmt = "{:.3f} / {:.3f} / {:.3f}".format
+    print(f"rotation error about the box's x / y (grasp) / z axes, mean |component| (rad): all steps {fmt(*mean_all)}; "
+          f"box in the air ({air_share:.2f} of the steps) {fmt(*mean_air)}; on the table {fmt(*mean_table)}")
     if args.json:
         write_json(args.json, result)
     return 0
