@@ -188,40 +188,36 @@ def main(argv=None) -> int:
     print(f"{task.name}, {args.checkpoint}: {rows.shape[0]} hold commands ended in {args.num_envs} envs x "
           f"{args.steps} steps; reorient_angle {math.degrees(cmd.params.reorient_angle):.1f} deg, "
           f"rot_threshold {cmd.params.rot_threshold:.2f} rad")
+
+    def summary(r: torch.Tensor) -> dict:
+        """Figures of hold rows ``r``: count, share made, mean turn, hold time, hands' start distance."""
+        return {"holds": int(r.shape[0]), "made_share": float(r[:, 1].mean()),
+                "turn_deg": math.degrees(float(r[:, 2].mean())), "hold_s": float(r[:, 3].mean()),
+                "to_goal_at_start_m": {n: float(r[:, 4 + e].mean()) for e, n in enumerate(robot.ee_names)}}
+
+    edges = args.bins
+    bins = [{"start_offset_deg": [lo, hi], **summary(rows[(deg >= lo) & (deg < hi)])}
+            for lo, hi in zip(edges[:-1], edges[1:]) if ((deg >= lo) & (deg < hi)).any()]
+    overall = summary(rows)
+    deviation = {n: {"extra": float(extra[e] / counted), "missing": float(missing[e] / counted)}
+                 for e, n in enumerate(robot.ee_names)}
     names = [f"{n} to its goal at start (m)" for n in robot.ee_names]
     w = max(len(n) for n in names)
     print(f"{'start offset (deg)':>20s} {'holds':>6s} {'made':>6s} {'turn (deg)':>11s} {'hold (s)':>9s} " +
           " ".join(f"{n:>{w}s}" for n in names))
-    edges = args.bins
-    for lo, hi in zip(edges[:-1], edges[1:]):
-        sel = (deg >= lo) & (deg < hi)
-        if not sel.any():
-            continue
-        r = rows[sel]
-        print(f"{f'[{lo:g}, {hi:g})':>20s} {int(sel.sum()):6d} {float(r[:, 1].mean()):6.0%} "
-              f"{math.degrees(float(r[:, 2].mean())):11.1f} {float(r[:, 3].mean()):9.2f} " +
-              " ".join(f"{float(r[:, 4 + e].mean()):{w}.3f}" for e in range(robot.num_ee)))
-    print(f"{'all':>20s} {rows.shape[0]:6d} {float(rows[:, 1].mean()):6.0%} {math.degrees(float(rows[:, 2].mean())):11.1f} "
-          f"{float(rows[:, 3].mean()):9.2f} " + " ".join(f"{float(rows[:, 4 + e].mean()):{w}.3f}" for e in range(robot.num_ee)))
-    shares = ", ".join(f"{n} extra {float(extra[e] / counted):.3f} missing {float(missing[e] / counted):.3f}"
-                       for e, n in enumerate(robot.ee_names))
+    for label, b in [*((f"[{b['start_offset_deg'][0]:g}, {b['start_offset_deg'][1]:g})", b) for b in bins), ("all", overall)]:
+        print(f"{label:>20s} {b['holds']:6d} {b['made_share']:6.0%} {b['turn_deg']:11.1f} {b['hold_s']:9.2f} " +
+              " ".join(f"{d:{w}.3f}" for d in b["to_goal_at_start_m"].values()))
+    shares = ", ".join(f"{n} extra {d['extra']:.3f} missing {d['missing']:.3f}" for n, d in deviation.items())
     print(f"contact-plan deviation per hand (share of env steps): {shares}")
     if args.json:
         from contact_explicit.utils.io import write_json
 
-        def summary(r: torch.Tensor) -> dict:
-            return {"holds": int(r.shape[0]), "made_share": float(r[:, 1].mean()),
-                    "turn_deg": math.degrees(float(r[:, 2].mean())), "hold_s": float(r[:, 3].mean()),
-                    "to_goal_at_start_m": {n: float(r[:, 4 + e].mean()) for e, n in enumerate(robot.ee_names)}}
-
-        bins = [{"start_offset_deg": [lo, hi], **summary(rows[(deg >= lo) & (deg < hi)])}
-                for lo, hi in zip(edges[:-1], edges[1:]) if ((deg >= lo) & (deg < hi)).any()]
         write_json(args.json, {"task": task.name, "checkpoint": str(args.checkpoint), "num_envs": args.num_envs,
                                "steps": args.steps, "overrides": args.overrides,
                                "reorient_angle_deg": math.degrees(cmd.params.reorient_angle),
-                               "rot_threshold": cmd.params.rot_threshold, "all": summary(rows), "by_start_offset": bins,
-                               "plan_deviation": {n: {"extra": float(extra[e] / counted), "missing": float(missing[e] / counted)}
-                                                  for e, n in enumerate(robot.ee_names)}})
+                               "rot_threshold": cmd.params.rot_threshold, "all": overall, "by_start_offset": bins,
+                               "plan_deviation": deviation})
     return 0
 
 

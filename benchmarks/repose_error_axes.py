@@ -61,8 +61,9 @@ def main(argv: list[str] | None = None) -> int:
     obj, cmd = env.objects["object"], env.command_manager.terms["object_pose"]
     obs = env.reset()
     policy.reset()
+    # Sums of |component| over the measured env steps, all of them and those with the box in the air.
     total = torch.zeros(3, device=env.device)
-    total_air = torch.zeros(3, device=env.device)     # sums over the env steps with the box in the air
+    total_air = torch.zeros(3, device=env.device)
     steps_air = torch.zeros((), device=env.device)
     with torch.inference_mode():
         for t in range(args.steps):
@@ -73,11 +74,10 @@ def main(argv: list[str] | None = None) -> int:
             # Target to box, in the box's frame: q_box = q_target * q_err.
             err = rotation_vector(quat_mul(quat_conjugate(cmd.target_quat), obj.quat_w)).abs()   # (num_envs, 3)
             up = (~obj.supported).float()
-            total += err.mean(dim=0)
+            total += err.sum(dim=0)
             total_air += (err * up[:, None]).sum(dim=0)
             steps_air += up.sum()
     n = (args.steps - WARMUP_STEPS) * args.num_envs    # env steps measured
-    total = total * args.num_envs                      # from means over envs to sums
     mean_all = (total / n).tolist()
     mean_air = (total_air / steps_air.clamp_min(1.0)).tolist()
     mean_table = ((total - total_air) / (n - steps_air).clamp_min(1.0)).tolist()
