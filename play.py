@@ -7,9 +7,9 @@
     python play.py --task Quadruped-Velocity --random --num_envs 4   # untrained policy (smoke test)
     python play.py --task list
 
-Trailing ``key.path=value`` arguments override any field of the task's YAML, as in train.py
-(e.g. ``env.observations.policy.enable_corruption=false``). Exit code 2 means a configuration
-error (unknown task, missing or mismatched checkpoint, bad override).
+Trailing ``key.path=value`` arguments (e.g. ``env.observations.policy.enable_corruption=false``)
+and YAML files of settings (``cfg/recipes/``) override the task's YAML, as in train.py. Exit
+code 2 means a configuration error (unknown task, missing or mismatched checkpoint, bad override).
 """
 
 from __future__ import annotations
@@ -51,7 +51,7 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument("--json", default=None, metavar="FILE", help="also write the metrics to FILE as JSON")
     p.add_argument("--save_slim", default=None, metavar="FILE",
                    help="write the checkpoint to FILE without optimizer state, on the CPU (the form to commit)")
-    p.add_argument("overrides", nargs="*", help="config overrides key.path=value")
+    p.add_argument("overrides", nargs="*", help="config overrides: key.path=value, or a YAML file of settings (cfg/recipes/)")
     # Flags and key=value overrides in any order (parse_args stops the overrides at the first flag).
     return p.parse_intermixed_args(argv)
 

@@ -7,7 +7,11 @@
     python train.py --task Humanoid-Bimanual --init_from checkpoints/Humanoid-Bimanual-Reorient.pt
     python train.py --task list
 
-Trailing ``key.path=value`` arguments override any field of the task's YAML.
+Trailing ``key.path=value`` arguments override any field of the task's YAML; a trailing path to a
+YAML file (laid out as a task file) merges a whole set of settings, in order with the others:
+
+    python train.py --task Humanoid-Bimanual --init_from checkpoints/Humanoid-Bimanual-bonus-it3534.pt \
+        cfg/recipes/bimanual_lift.yaml env.rewards.object_pose.params.c_rot=0.6
 """
 
 from __future__ import annotations
@@ -39,7 +43,7 @@ def parse_args(argv=None):
                         "action sizes); optimizer, iteration and curricula start afresh")
     p.add_argument("--log_root", default="logs", help="root folder of run logs (default logs)")
     p.add_argument("--run_name", default="", help="suffix of the run folder name")
-    p.add_argument("overrides", nargs="*", help="config overrides key.path=value")
+    p.add_argument("overrides", nargs="*", help="config overrides: key.path=value, or a YAML file of settings (cfg/recipes/)")
     # Flags and key=value overrides in any order (parse_args stops the overrides at the first flag).
     return p.parse_intermixed_args(argv)
 

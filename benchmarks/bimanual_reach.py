@@ -38,7 +38,7 @@ def main(argv=None) -> int:
     p.add_argument("--samples", type=int, default=200, help="target poses (from the command's target bank)")
     p.add_argument("--seed", type=int, default=0, help="seed of the target bank")
     p.add_argument("--eval_ranges", action="store_true", help="the paper's evaluation ranges")
-    p.add_argument("overrides", nargs="*", help="config overrides key.path=value")
+    p.add_argument("overrides", nargs="*", help="config overrides: key.path=value, or a YAML file of settings (cfg/recipes/)")
     args = p.parse_args(argv)
 
     import mujoco

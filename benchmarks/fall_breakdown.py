@@ -160,7 +160,7 @@ def main(argv=None) -> int:
     p.add_argument("--seed", type=int, default=None, help="random seed (default: the task's)")
     p.add_argument("--device", default="auto")
     p.add_argument("--json", default=None, metavar="FILE", help="also write the breakdown to FILE as JSON")
-    p.add_argument("overrides", nargs="*", help="config overrides key.path=value")
+    p.add_argument("overrides", nargs="*", help="config overrides: key.path=value, or a YAML file of settings (cfg/recipes/)")
     args = p.parse_intermixed_args(argv)
 
     from contact_explicit.mdp.commands import ContactGoalCommand

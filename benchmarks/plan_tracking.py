@@ -115,7 +115,7 @@ def main(argv=None) -> int:
     p.add_argument("--every", type=int, default=50, help="steps per printed line")
     p.add_argument("--settle", type=int, default=2, help="first steps of a swing command a contact counts as a late lift-off, not a touch")
     p.add_argument("--device", default="auto")
-    p.add_argument("overrides", nargs="*", help="config overrides key.path=value")
+    p.add_argument("overrides", nargs="*", help="config overrides: key.path=value, or a YAML file of settings (cfg/recipes/)")
     args = p.parse_args(argv)
 
     from contact_explicit.mdp.commands import ContactGoalCommand

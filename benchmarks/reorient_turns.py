@@ -133,7 +133,7 @@ def main(argv=None) -> int:
                    help="edges of the start-offset bins (degrees); config overrides go before this option")
     p.add_argument("--device", default="auto")
     p.add_argument("--json", default=None, metavar="FILE", help="also write the table's figures to FILE")
-    p.add_argument("overrides", nargs="*", help="config overrides key.path=value")
+    p.add_argument("overrides", nargs="*", help="config overrides: key.path=value, or a YAML file of settings (cfg/recipes/)")
     args = p.parse_args(argv)
     if args.reach:
         return reach_table(args.task, args.overrides)

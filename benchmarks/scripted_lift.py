@@ -151,7 +151,7 @@ def main(argv=None) -> int:
                    help="the same as --wrists held")
     p.add_argument("--survey", action="store_true",
                    help="lift trials over grip heights, squeezes and wrist modes (Humanoid-Bimanual), then exit")
-    p.add_argument("overrides", nargs="*", help="config overrides key.path=value")
+    p.add_argument("overrides", nargs="*", help="config overrides: key.path=value, or a YAML file of settings (cfg/recipes/)")
     args = p.parse_args(argv)
     if args.survey:
         survey()

@@ -95,7 +95,7 @@ def main(argv=None) -> int:
     p.add_argument("--steps", type=int, default=150, help="env steps to follow (50 per second)")
     p.add_argument("--rest", action="store_true", help="no arm motion: how far the stand is from rest")
     p.add_argument("--seconds", type=float, default=6.0, help="with --rest: simulated time (default 6 s)")
-    p.add_argument("overrides", nargs="*", help="config overrides key.path=value")
+    p.add_argument("overrides", nargs="*", help="config overrides: key.path=value, or a YAML file of settings (cfg/recipes/)")
     args = p.parse_args(argv)
     if args.rest:
         r = stand_rest(args.task, tuple(args.overrides), args.seconds)

@@ -2,10 +2,14 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
 from contact_explicit.tasks import list_tasks, load_task
 from contact_explicit.utils.config import ConfigError, apply_overrides, load_yaml
+
+REPO = Path(__file__).resolve().parents[1]
 
 
 def test_tasks_are_registered():
@@ -72,6 +76,47 @@ def test_base_chain(tmp_path):
     assert load_yaml(tmp_path / "b.yaml") == {"x": {"y": 1, "z": 3}}
     with pytest.raises(ConfigError, match="does not exist"):
         load_yaml(tmp_path / "missing.yaml")
+
+
+def test_a_yaml_file_in_the_overrides_merges_in_order(tmp_path):
+    (tmp_path / "base.yaml").write_text("a: {c: 3}\n")
+    (tmp_path / "recipe.yaml").write_text("base: base.yaml\na: {b: 2, d: {e: 4}}\n")
+    recipe = str(tmp_path / "recipe.yaml")
+    assert apply_overrides({"a": {"b": 1, "d": {"f": 5}}}, [recipe]) == {"a": {"b": 2, "c": 3, "d": {"e": 4, "f": 5}}}
+    # Later arguments win, whichever kind they are.
+    assert apply_overrides({"a": {"b": 1}}, [recipe, "a.b=7"])["a"]["b"] == 7
+    assert apply_overrides({"a": {"b": 1}}, ["a.b=7", recipe])["a"]["b"] == 2
+    with pytest.raises(ConfigError, match=r"config file '.*nothere.yaml' does not exist"):
+        apply_overrides({}, [str(tmp_path / "nothere.yaml")])
+    with pytest.raises(ConfigError, match="or be a path to a YAML file"):
+        apply_overrides({}, ["recipe.json"])
+
+
+def test_a_recipe_with_an_unknown_key_is_reported_like_an_override(tmp_path):
+    (tmp_path / "bad.yaml").write_text("env: {sim: {dtt: 0.01}}\n")
+    with pytest.raises(ConfigError, match=r"unknown config key 'task.env.sim.dtt'.*did you mean 'dt'"):
+        load_task("Quadruped-Velocity", [str(tmp_path / "bad.yaml")])
+
+
+def test_the_lift_recipe_is_what_the_lifting_checkpoint_was_trained_with():
+    """Ground truth: the resolved configuration the checkpoint carries, from the key=value
+    overrides its runs were given. Only the run length and save interval may differ."""
+    import torch
+
+    from contact_explicit.utils.config import config_changes, to_dict
+
+    ckpt = torch.load(REPO / "checkpoints/Humanoid-Bimanual-bonus-it3534.pt", map_location="cpu", weights_only=False)
+    recipe = load_task("Humanoid-Bimanual", [str(REPO / "cfg/recipes/bimanual_lift.yaml")])
+    changes = config_changes(ckpt["infos"]["task_cfg"], to_dict(recipe))
+    assert {key for key, _, _ in changes} == {"agent.max_iterations", "agent.save_interval"}, changes
+    # Without the recipe the task differs in the robot, the arms' gravity compensation, the held
+    # starts and the rewards.
+    plain = {key for key, _, _ in config_changes(ckpt["infos"]["task_cfg"], to_dict(load_task("Humanoid-Bimanual")))}
+    assert {"env.scene.robot", "env.actions.arms.params.gravity_compensation",
+            "env.events.hands_on_object.params.fraction", "env.rewards.goal_bonus.weight"} <= plain
+    arms = load_task("Humanoid-Bimanual", [str(REPO / "cfg/recipes/g1_damped_arms.yaml")])
+    assert arms.env.scene.robot == "g1_arms_damped" and arms.env.actions["arms"].params["gravity_compensation"] is True
+    assert arms.env.events["hands_on_object"].params["fraction"] == 0.0
 
 
 def test_unknown_robot():

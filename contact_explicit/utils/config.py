@@ -3,8 +3,8 @@
 Every task's settings live in YAML under ``cfg/``. A YAML file may name a ``base:`` file
 whose contents it extends (deep merge). In a mapping of configs (terms, observation groups,
 objects) an entry set to ``null`` is removed; elsewhere ``null`` is the value None. Dotted CLI
-overrides (``env.sim.dt=0.004``) are applied to the raw
-mapping before validation, so a typo in an override is reported exactly like a typo in YAML.
+overrides (``env.sim.dt=0.004``) and YAML files of partial settings (``cfg/recipes/*.yaml``) are
+applied to the raw mapping before validation, so a typo in an override is reported exactly like a typo in YAML.
 """
 
 from __future__ import annotations
@@ -66,10 +66,16 @@ def load_yaml(path: str | Path) -> dict:
 
 
 def apply_overrides(data: dict, overrides: typing.Sequence[str]) -> dict:
-    """Apply ``a.b.c=value`` overrides (values parsed as YAML) to a nested mapping in place."""
+    """Apply overrides to a nested mapping in place, in order: ``a.b.c=value`` (the value parsed as
+    YAML) sets one key; a path to a YAML file (laid out as a task file, ``base:`` allowed) merges
+    the whole file, so a set of settings that belong together (a recipe, e.g.
+    ``cfg/recipes/bimanual_lift.yaml``) travels as one argument."""
     for item in overrides:
+        if "=" not in item and item.endswith((".yaml", ".yml")):
+            data.update(deep_merge(data, load_yaml(item)))
+            continue
         if "=" not in item:
-            raise ConfigError(f"override '{item}' must have the form key.path=value")
+            raise ConfigError(f"override '{item}' must have the form key.path=value or be a path to a YAML file")
         key, raw = item.split("=", 1)
         try:
             value = yaml.safe_load(raw)

@@ -1,0 +1,25 @@
+# The settings the lifting bimanual policy was trained with (checkpoints/Humanoid-Bimanual-bonus-it3534.pt,
+# warm-started through iterations 1359 -> 1683 -> 3534; docs/results.md, thirty-sixth to fortieth
+# sessions), for any Humanoid-Bimanual task, the one-hot baseline included:
+#   python train.py --task Humanoid-Bimanual --init_from checkpoints/Humanoid-Bimanual-bonus-it3534.pt \
+#       cfg/recipes/bimanual_lift.yaml
+# Training only: for play and evaluation use g1_damped_arms.yaml (the held starts below would change
+# what an evaluation measures).
+base: g1_damped_arms.yaml
+env:
+  events:
+    # A quarter of the episodes start as repose with the box squeezed between the hands, 5 cm up:
+    # reference-state starts for the first lift.
+    hands_on_object: {params: {fraction: 0.25}}
+  rewards:
+    # Pinning the box onto the table with 30-40 N paid as much as carrying it (thirty-sixth session).
+    press_down: {weight: -0.02}
+    # Each goal is worth more than holding the box still near it (fortieth session).
+    goal_bonus: {weight: 250.0}
+    # The repose pose term is sharper in position; reorient gets its own, gentler one, because a
+    # turn shifts the box about 3 cm, which c_pos 0.15 punishes more than the turn earns
+    # (thirty-ninth session).
+    object_pose: {params: {c_pos: 0.15, tasks: [repose]}}
+    object_pose_reorient: {func: object_pose_tracking, weight: 2.0,
+                           params: {command_name: object_pose, c_pos: 0.05, eps_pos: 0.05, c_rot: 0.3,
+                                    eps_rot: 0.3, tasks: [reorient]}}
