@@ -488,6 +488,36 @@ def test_range_curriculum_starts_with_a_short_lift_and_moves_each_env_by_its_epi
     assert pos.shape == (4, 3) and torch.allclose(quat.norm(dim=1), torch.ones(4), atol=1e-5)
 
 
+def test_range_curriculum_draws_a_share_of_episodes_on_the_full_ranges_that_leave_the_scale_alone():
+    env = make_env(small_task("Humanoid-Bimanual", 4, overrides=(
+        "env.curriculum.repose_ranges.params.full_range_share=1.0",)), device="cpu", verbose=False)
+    cmd = env.command_manager.get("object_pose")
+    term = env.curriculum_manager.terms["repose_ranges"]
+    assert not cmd.full_range.any()                               # before any episode has ended: the scale's
+    cmd.task[:] = 0
+    cmd.metrics["pose_goals_reached"][:] = torch.tensor([3.0, 3.0, 0.0, 0.0])
+    term(env, torch.tensor([True, True, True, False]))
+    # Judged at their scale (0.0) and then drawn for the full ranges (share 1): only ended envs.
+    assert cmd.range_scale.tolist() == pytest.approx([0.1, 0.1, 0.0, 0.0])
+    assert cmd.full_range.tolist() == [True, True, True, False]
+    d, _ = _target_offsets(cmd)
+    assert d[:, :3, 1].abs().max() > 0.1 and (d[:, :3, 1].abs() <= 0.15 + 1e-6).all()   # y up to the full 0.15 m
+    assert (d[:, 3, 1].abs() <= 1e-6).all()                        # env 3 still at scale 0
+    # An episode on the full ranges, however many goals it reached, does not move its scale.
+    cmd.metrics["pose_goals_reached"][:] = torch.tensor([5.0, 0.0, 5.0, 5.0])
+    term(env, torch.tensor([True, True, True, True]))
+    assert cmd.range_scale.tolist() == pytest.approx([0.1, 0.1, 0.0, 0.1])
+    # Share 0 (the task's default) never draws one.
+    env0 = make_env(small_task("Humanoid-Bimanual", 4), device="cpu", verbose=False)
+    cmd0 = env0.command_manager.get("object_pose")
+    cmd0.task[:] = 0
+    env0.curriculum_manager.terms["repose_ranges"](env0, torch.ones(4, dtype=torch.bool))
+    assert not cmd0.full_range.any()
+    with pytest.raises(ConfigError, match="0 <= full_range_share <= 1"):
+        make_env(small_task("Humanoid-Bimanual", 2, overrides=(
+            "env.curriculum.repose_ranges.params.full_range_share=1.5",)), device="cpu", verbose=False)
+
+
 def test_hands_reach_the_repose_contacts_and_the_robot_clears_the_table(bimanual_env):
     # The task is only learnable if each arm can put its hand on its contact point of the box at
     # rest (the first scene had the box 9 cm out of reach); checked by IK on the task's model.

@@ -36,7 +36,11 @@ class PoseRangeCurriculum(ManagerTerm):
     episodes that began up to an episode length (1000 steps) earlier, at the smaller scales of
     earlier decisions, and so keeps widening past what the policy can do, then narrows as far
     back (such a rule swung between 0 and 0.4-0.5 in training; docs/results.md). The update
-    is made on the device (no host sync in the step). The logged value is the mean scale; the
+    is made on the device (no host sync in the step). With ``full_range_share`` > 0 that share of
+    the episodes, drawn per episode, takes its targets from the full ranges instead and does not
+    move its environment's scale: training then keeps seeing the targets past the curriculum, where
+    a policy trained on the curriculum's ranges alone fails (docs/results.md, forty-first
+    session). The logged value is the mean scale; the
     scales are saved in checkpoints and restored on resume. Play and evaluation drop curricula
     (``play.py``), so they see the task's full ranges.
     """
@@ -53,6 +57,8 @@ class PoseRangeCurriculum(ManagerTerm):
         """Pose goals at or above which an ended repose episode widens its environment's ranges ..."""
         failure_goals: float = 1.0
         """... and below which it narrows them (in between: unchanged)."""
+        full_range_share: float = 0.0
+        """Share of episodes whose repose targets come from the full ranges (they leave the scale as it is)."""
 
     def __init__(self, env, cfg, name=""):
         super().__init__(env, cfg, name)
@@ -60,9 +66,10 @@ class PoseRangeCurriculum(ManagerTerm):
         cmd = env.command_manager.get(p.command_name)
         if not hasattr(cmd, "set_range_scale"):
             raise ConfigError(f"{name}.params.command_name: command '{p.command_name}' has no repose ranges to scale")
-        if not (0.0 <= p.start <= 1.0 and p.step > 0 and 0.0 <= p.failure_goals <= p.success_goals):
-            raise ConfigError(f"{name}.params: need 0 <= start <= 1, step > 0 and 0 <= failure_goals <= success_goals; "
-                              f"got {p}")
+        if not (0.0 <= p.start <= 1.0 and p.step > 0 and 0.0 <= p.failure_goals <= p.success_goals
+                and 0.0 <= p.full_range_share <= 1.0):
+            raise ConfigError(f"{name}.params: need 0 <= start <= 1, step > 0, 0 <= failure_goals <= success_goals "
+                              f"and 0 <= full_range_share <= 1; got {p}")
         self.command = cmd
         cmd.set_range_scale(p.start)
 
@@ -85,9 +92,13 @@ class PoseRangeCurriculum(ManagerTerm):
 
     def __call__(self, env: "ManagerBasedRlEnv", env_mask: torch.Tensor) -> torch.Tensor:
         p, cmd = self.params, self.command
-        ended = env_mask & (cmd.task == 0)
+        # Judged at the scale it ran at: an episode on the full ranges says nothing of its scale.
+        ended = env_mask & (cmd.task == 0) & ~cmd.full_range
         goals = cmd.metrics["pose_goals_reached"]
         change = torch.where(ended & (goals >= p.success_goals), p.step,
                              torch.where(ended & (goals < p.failure_goals), -p.step, 0.0))
         cmd.set_range_scale((cmd.range_scale + change).clamp(min=p.start, max=1.0))
+        if p.full_range_share > 0.0:
+            draw = torch.rand(cmd.num_envs, device=self.device) < p.full_range_share
+            cmd.full_range.copy_(torch.where(env_mask, draw, cmd.full_range))
         return cmd.range_scale.mean()

@@ -233,6 +233,9 @@ class BimanualObjectCommand(ContactGoalBase):
         self._range_origin = torch.clamp(torch.zeros(6, device=self.device), lo, hi)
         self.range_scale = torch.zeros(self.num_envs, device=self.device)
         """Each environment's scale of the repose ranges, (num_envs,) (see :meth:`set_range_scale`)."""
+        self.full_range = torch.zeros(self.num_envs, dtype=torch.bool, device=self.device)
+        """Environments whose repose targets come from the full ranges whatever their scale,
+        (num_envs,) (a curriculum's draw per episode; see ``PoseRangeCurriculum``)."""
         self.set_range_scale(self.params.range_scale)
 
     def set_range_scale(self, scale: float | torch.Tensor) -> None:
@@ -257,11 +260,11 @@ class BimanualObjectCommand(ContactGoalBase):
         return self._poses_from_offsets(self._range_origin + scale * (self._bank_offsets - self._range_origin))
 
     def _repose_target(self) -> tuple[torch.Tensor, torch.Tensor]:
-        """One target per environment from the bank, shrunk by its range scale: positions
-        (num_envs, 3) and orientations (num_envs, 4), world frame."""
+        """One target per environment from the bank, shrunk by its range scale (where not
+        ``full_range``): positions (num_envs, 3) and orientations (num_envs, 4), world frame."""
         idx = torch.randint(self._bank_offsets.shape[0], (self.num_envs,), device=self.device)
-        return self._poses_from_offsets(self._range_origin
-                                        + self.range_scale[:, None] * (self._bank_offsets[idx] - self._range_origin))
+        scale = self.range_scale.masked_fill(self.full_range, 1.0)
+        return self._poses_from_offsets(self._range_origin + scale[:, None] * (self._bank_offsets[idx] - self._range_origin))
 
     def _turns_from(self, heading: torch.Tensor) -> torch.Tensor:
         """The rest orientation turned about the vertical by one and by two turns more than
