@@ -133,3 +133,32 @@ def test_config_changes_lists_every_differing_leaf():
     new = {"a": 1, "b": {"c": (1, 2), "d": "y", "e": None}}
     assert config_changes(old, new) == [("b.d", "x", "y"), ("b.e", MISSING, None), ("gone", 3, MISSING)]
     assert config_changes(old, old) == []
+
+
+def test_the_readmes_task_example_builds_and_rewards(tmp_path, monkeypatch):
+    """The README's "Writing a task" example, as written there: its term module and task file."""
+    import re
+    import sys
+
+    import torch
+
+    from contact_explicit.rl.runner import make_env
+
+    readme = (REPO / "README.md").read_text()
+    section = readme.split("## Writing a task", 1)[1].split("\n## ", 1)[0]
+    code = re.search(r"```python\n# my_terms.py\n(.*?)```", section, re.S).group(1)
+    task_yaml = re.search(r"```yaml\n# cfg/tasks/quadruped_trot_high.yaml\n(.*?)```", section, re.S).group(1)
+    (tmp_path / "my_terms.py").write_text(code)
+    # The file would sit in cfg/tasks/; here it names its base by the full path.
+    task_yaml = task_yaml.replace("base: quadruped_trot.yaml", f"base: {REPO / 'cfg/tasks/quadruped_trot.yaml'}")
+    (tmp_path / "quadruped_trot_high.yaml").write_text(task_yaml)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    sys.modules.pop("my_terms", None)
+    task = load_task(str(tmp_path / "quadruped_trot_high.yaml"), ["env.num_envs=2"])
+    assert task.name == "Quadruped-Trot-High" and "joint_deviation" not in task.env.rewards
+    env = make_env(task, device="cpu", verbose=False)
+    env.reset()
+    env.step(torch.zeros(2, env.num_actions))
+    assert "swing_height" in env.reward_manager.cfgs and "joint_deviation" not in env.reward_manager.cfgs
+    term = sys.modules["my_terms"].feet_height_in_swing(env, 0.08)
+    assert term.shape == (2,) and ((term >= 0) & (term <= 1)).all()
