@@ -4,7 +4,8 @@ Every task's settings live in YAML under ``cfg/``. A YAML file may name a ``base
 whose contents it extends (deep merge). In a mapping of configs (terms, observation groups,
 objects) an entry set to ``null`` is removed; elsewhere ``null`` is the value None. Dotted CLI
 overrides (``env.sim.dt=0.004``) and YAML files of partial settings (``cfg/recipes/*.yaml``) are
-applied to the raw mapping before validation, so a typo in an override is reported exactly like a typo in YAML.
+applied to the raw mapping before validation, so a typo in an override is reported exactly like
+a typo in YAML.
 """
 
 from __future__ import annotations
