@@ -166,6 +166,8 @@ def play(task: Any, args: argparse.Namespace, checkpoint: Path | None) -> int:
 #: Env settings that train.py and play.py set themselves (``--num_envs``; the log window, which
 #: training ties to the rollout length; curricula, off in play), left out of the note below.
 PLAY_SETTINGS = ("env.num_envs", "env.log_interval", "env.curriculum")
+#: Settings that only change the rewards (noted last).
+REWARD_SETTINGS = ("env.rewards",)
 
 
 def training_config_note(infos: dict, task: Any, robot: Any, most: int = 12) -> list[str]:
@@ -187,8 +189,16 @@ def training_config_note(infos: dict, task: Any, robot: Any, most: int = 12) -> 
         changes += config_changes(infos["robot_cfg"], robot_record(robot), "robot.")
     if not changes:
         return []
+    # Reward terms change the figures play reports, not what a policy does: listed after the rest,
+    # so that a recipe's training-only terms do not crowd out the settings that change behaviour.
+    rewards = [c for c in changes if c[0].startswith(REWARD_SETTINGS)]
+    acting = [c for c in changes if not c[0].startswith(REWARD_SETTINGS)]
     lines = [f"[{task.name}] note: {len(changes)} setting(s) differ from the checkpoint's training config:"]
-    lines += [f"    {key}: trained {old!r}, now {new!r}" for key, old, new in changes[:most]]
+    lines += [f"    {key}: trained {old!r}, now {new!r}" for key, old, new in acting[:most]]
+    room = max(most - len(acting), 0)
+    if rewards and room:
+        lines.append("  rewards only (they change the rewards reported, not the actions):")
+        lines += [f"    {key}: trained {old!r}, now {new!r}" for key, old, new in rewards[:room]]
     if len(changes) > most:
         lines.append(f"    ... and {len(changes) - most} more")
     return lines

@@ -105,10 +105,14 @@ def test_the_lift_recipe_is_what_the_lifting_checkpoint_was_trained_with():
 
     from contact_explicit.utils.config import config_changes, to_dict
 
-    ckpt = torch.load(REPO / "checkpoints/Humanoid-Bimanual-bonus-it3534.pt", map_location="cpu", weights_only=False)
+    ckpt = torch.load(REPO / "checkpoints/Humanoid-Bimanual-crot-it4219.pt", map_location="cpu", weights_only=False)
     recipe = load_task("Humanoid-Bimanual", [str(REPO / "cfg/recipes/bimanual_lift.yaml")])
     changes = config_changes(ckpt["infos"]["task_cfg"], to_dict(recipe))
     assert {key for key, _, _ in changes} == {"agent.max_iterations", "agent.save_interval"}, changes
+    # Its ancestor, iteration 3534, had the pose term's rotation scale at 0.3.
+    older = torch.load(REPO / "checkpoints/Humanoid-Bimanual-bonus-it3534.pt", map_location="cpu", weights_only=False)
+    assert [(k, a, b) for k, a, b in config_changes(older["infos"]["task_cfg"], to_dict(recipe))
+            if k.startswith("env.")] == [("env.rewards.object_pose.params.c_rot", 0.3, 0.6)]
     # Without the recipe the task differs in the robot, the arms' gravity compensation, the held
     # starts and the rewards.
     plain = {key for key, _, _ in config_changes(ckpt["infos"]["task_cfg"], to_dict(load_task("Humanoid-Bimanual")))}

@@ -189,6 +189,23 @@ def test_settings_added_since_training_at_their_none_default_are_not_noted():
     assert "1 setting(s) differ" in head and "env.sim.cone: trained '(absent)', now 'pyramidal'" in line
 
 
+def test_reward_settings_are_noted_after_those_that_change_what_the_policy_does():
+    from contact_explicit.tasks import load_task
+    from contact_explicit.utils.config import to_dict
+
+    task = load_task("Quadruped-Velocity")
+    trained = to_dict(task)
+    trained["env"]["rewards"]["track_lin_vel_xy"]["weight"] = 9.0   # "rewards" sorts before "sim"
+    trained["env"]["sim"]["cone"] = "elliptic"
+    head, acting, sub, reward = play.training_config_note({"task_cfg": trained}, task, robot=None)
+    assert "2 setting(s) differ" in head
+    assert acting.startswith("    env.sim.cone: trained 'elliptic'")
+    assert "rewards only" in sub and reward.startswith("    env.rewards.track_lin_vel_xy.weight: trained 9.0")
+    # A cap keeps the settings that change behaviour and counts what it leaves out.
+    assert play.training_config_note({"task_cfg": trained}, task, robot=None, most=1)[1:] == [
+        acting, "    ... and 1 more"]
+
+
 def test_yaw_rate_sweep_tables_one_row_per_gait_and_band(tmp_path):
     env = {**os.environ, "STEPS": "60", "EXTRA": "--warmup_steps 5",
            "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}"}

@@ -1,7 +1,7 @@
-# The settings the lifting bimanual policy was trained with (checkpoints/Humanoid-Bimanual-bonus-it3534.pt,
-# warm-started through iterations 1359 -> 1683 -> 3534; docs/results.md, thirty-sixth to fortieth
-# sessions), for any Humanoid-Bimanual task, the one-hot baseline included:
-#   python train.py --task Humanoid-Bimanual --init_from checkpoints/Humanoid-Bimanual-bonus-it3534.pt \
+# The settings the lifting bimanual policy was trained with (checkpoints/Humanoid-Bimanual-crot-it4219.pt,
+# warm-started through iterations 1359 -> 1683 -> 3534 -> 4219; docs/results.md, thirty-sixth to
+# forty-fourth sessions), for any Humanoid-Bimanual task, the one-hot baseline included:
+#   python train.py --task Humanoid-Bimanual --checkpoint checkpoints/Humanoid-Bimanual-crot-it4219.pt \
 #       cfg/recipes/bimanual_lift.yaml
 # Training only: for play and evaluation use g1_damped_arms.yaml (the held starts below would change
 # what an evaluation measures).
@@ -19,7 +19,9 @@ env:
     # The repose pose term is sharper in position; reorient gets its own, gentler one, because a
     # turn shifts the box about 3 cm, which c_pos 0.15 punishes more than the turn earns
     # (thirty-ninth session).
-    object_pose: {params: {c_pos: 0.15, tasks: [repose]}}
+    # c_rot 0.6 (0.3 before iteration 3534) pays 1 cm of position like 0.06 rad of tilt, the rate
+    # a goal accepts; it moved the curriculum on from 0.67 (forty-first and forty-fourth sessions).
+    object_pose: {params: {c_pos: 0.15, c_rot: 0.6, tasks: [repose]}}
     object_pose_reorient: {func: object_pose_tracking, weight: 2.0,
                            params: {command_name: object_pose, c_pos: 0.05, eps_pos: 0.05, c_rot: 0.3,
                                     eps_rot: 0.3, tasks: [reorient]}}
