@@ -1,8 +1,10 @@
 #!/bin/bash
-# Train several tasks at once on one GPU (the processes share it by time slicing, which fills the
-# gaps each leaves) for a wall-clock budget, and pack the results for the device tool's return
-# folder, which takes at most 8 files: per task one full checkpoint and its slim copy (networks
-# only, to carry to a fresh machine, see docs/experiments.md), plus one logs.tar.gz.
+# Train one or several tasks at once on one GPU for a wall-clock budget, and pack the results for
+# the device tool's return folder, which takes at most 8 files: per task one full checkpoint and
+# its slim copy (networks only, to carry to a fresh machine, see docs/experiments.md), plus one
+# logs.tar.gz. The processes share the GPU by time slicing: that fills the gaps a small job leaves,
+# but two 4096-env Humanoid-Bimanual jobs together made no more env steps than one alone
+# (docs/benchmarks.md), so run one job where a single lineage matters.
 #
 #   bash benchmarks/gpu_jobs.sh SECONDS "TASK NUM_ENVS [key=value ...]" ["TASK NUM_ENVS ..." ...]
 #
