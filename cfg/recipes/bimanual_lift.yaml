@@ -19,8 +19,9 @@ env:
     # The repose pose term is sharper in position; reorient gets its own, gentler one, because a
     # turn shifts the box about 3 cm, which c_pos 0.15 punishes more than the turn earns
     # (thirty-ninth session).
-    # c_rot 0.6 (0.3 before iteration 3534) pays 1 cm of position like 0.06 rad of tilt, the rate
-    # a goal accepts; it moved the curriculum on from 0.67 (forty-first and forty-fourth sessions).
+    # c_rot 0.6 (0.3 up to iteration 3534) weighs tilt twice as much: at iteration 3534's errors it
+    # pays 1 cm of position like 0.06 rad of tilt, issue 4's ratio, not 0.125 rad; it moved the
+    # curriculum on from 0.67 (forty-first and forty-fourth sessions).
     object_pose: {params: {c_pos: 0.15, c_rot: 0.6, tasks: [repose]}}
     object_pose_reorient: {func: object_pose_tracking, weight: 2.0,
                            params: {command_name: object_pose, c_pos: 0.05, eps_pos: 0.05, c_rot: 0.3,
