@@ -10,8 +10,8 @@
 Trailing ``key.path=value`` arguments override any field of the task's YAML; a trailing path to a
 YAML file (laid out as a task file) merges a whole set of settings, in order with the others:
 
-    python train.py --task Humanoid-Bimanual --init_from checkpoints/Humanoid-Bimanual-bonus-it3534.pt \
-        cfg/recipes/bimanual_lift.yaml env.rewards.object_pose.params.c_rot=0.6
+    python train.py --task Humanoid-Bimanual --init_from checkpoints/Humanoid-Bimanual-crot-it4219.pt \
+        cfg/recipes/bimanual_lift.yaml env.rewards.object_pose.params.c_rot=1.0
 """
 
 from __future__ import annotations
