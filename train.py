@@ -10,8 +10,8 @@
 Trailing ``key.path=value`` arguments override any field of the task's YAML; a trailing path to a
 YAML file (laid out as a task file) merges a whole set of settings, in order with the others:
 
-    python train.py --task Humanoid-Bimanual --init_from checkpoints/Humanoid-Bimanual-crot-it4219.pt \
-        cfg/recipes/bimanual_lift.yaml env.rewards.object_pose.params.c_rot=1.0
+    python train.py --task Humanoid-Bimanual --init_from checkpoints/Humanoid-Bimanual-crot1-it5742.pt \
+        cfg/recipes/bimanual_lift.yaml env.events.hands_on_object.params.fraction=0.5
 """
 
 from __future__ import annotations
@@ -117,10 +117,11 @@ def train(task, args) -> int:
         runner.current_learning_iteration += 1
         print(f"resumed from {resume_from} at iteration {runner.current_learning_iteration}")
         if runner.loaded_infos.get("slim"):
-            recorded = runner.loaded_infos.get("learning_rate") is not None
+            # A distillation keeps its own rate: the recorded one is the PPO run's.
+            recorded = runner.loaded_infos.get("learning_rate") == runner.alg.learning_rate
             print(f"note: '{resume_from}' is a slim checkpoint (no optimizer state): the optimizer starts afresh "
                   f"at learning rate {runner.alg.learning_rate:.2e} "
-                  f"({'the one it was saved with' if recorded else 'the config value: the checkpoint records none'})")
+                  f"({'the one it was saved with' if recorded else 'the config value'})")
     elif args.init_from:
         infos = runner.init_from(args.init_from)
         print(f"initialised from {args.init_from} (trained for {infos.get('task', 'an unnamed task')}): "

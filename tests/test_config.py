@@ -105,14 +105,15 @@ def test_the_lift_recipe_is_what_the_lifting_checkpoint_was_trained_with():
 
     from contact_explicit.utils.config import config_changes, to_dict
 
-    ckpt = torch.load(REPO / "checkpoints/Humanoid-Bimanual-crot-it4219.pt", map_location="cpu", weights_only=False)
+    ckpt = torch.load(REPO / "checkpoints/Humanoid-Bimanual-crot1-it5742.pt", map_location="cpu", weights_only=False)
     recipe = load_task("Humanoid-Bimanual", [str(REPO / "cfg/recipes/bimanual_lift.yaml")])
     changes = config_changes(ckpt["infos"]["task_cfg"], to_dict(recipe))
     assert {key for key, _, _ in changes} == {"agent.max_iterations", "agent.save_interval"}, changes
-    # Its ancestor, iteration 3534, had the pose term's rotation scale at 0.3.
-    older = torch.load(REPO / "checkpoints/Humanoid-Bimanual-bonus-it3534.pt", map_location="cpu", weights_only=False)
-    assert [(k, a, b) for k, a, b in config_changes(older["infos"]["task_cfg"], to_dict(recipe))
-            if k.startswith("env.")] == [("env.rewards.object_pose.params.c_rot", 0.3, 0.6)]
+    # Its ancestors had the pose term's rotation scale lower: 0.6 up to iteration 4219, 0.3 up to 3534.
+    for name, c_rot in (("crot-it4219", 0.6), ("bonus-it3534", 0.3)):
+        older = torch.load(REPO / f"checkpoints/Humanoid-Bimanual-{name}.pt", map_location="cpu", weights_only=False)
+        assert [(k, a, b) for k, a, b in config_changes(older["infos"]["task_cfg"], to_dict(recipe))
+                if k.startswith("env.")] == [("env.rewards.object_pose.params.c_rot", c_rot, 1.0)]
     # Without the recipe the task differs in the robot, the arms' gravity compensation, the held
     # starts and the rewards.
     plain = {key for key, _, _ in config_changes(ckpt["infos"]["task_cfg"], to_dict(load_task("Humanoid-Bimanual")))}

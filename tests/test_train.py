@@ -374,3 +374,17 @@ def test_overrides_and_flags_mix_in_any_order():
     assert args.overrides == ["a.b=1", "c.d=2"] and args.steps == 3 and args.random
     with pytest.raises(SystemExit):
         play.parse_args(["--task", "Quadruped-Velocity", "--random", "--checkpoint", "x.pt"])
+
+
+def test_kl_probe_finds_the_rollout_and_its_recomputation_in_agreement(capsys):
+    # Before an update's first step the policy is the rollout's: its recomputed distributions
+    # (GRU replayed from the saved states over the cut trajectories) must give KL 0.
+    import kl_probe
+
+    assert kl_probe.main(["--task", "Humanoid-Bimanual", "--checkpoint", "checkpoints/Humanoid-Bimanual-crot1-it5742.pt",
+                          "--iterations", "1", "--num_envs", "4", "--device", "cpu", "agent.num_steps_per_env=8",
+                          "agent.algorithm.num_mini_batches=2", "cfg/recipes/bimanual_lift.yaml"]) == 0
+    line = next(x for x in capsys.readouterr().out.splitlines() if x.startswith("update at rate"))
+    kls = [float(v) for v in line.split(": ")[1].split()]
+    assert len(kls) == 5 * 2                     # epochs x mini-batches
+    assert kls[0] < 1e-6 and max(kls[1:]) > 1e-6

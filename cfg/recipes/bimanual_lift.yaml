@@ -1,7 +1,7 @@
-# The settings the lifting bimanual policy was trained with (checkpoints/Humanoid-Bimanual-crot-it4219.pt,
-# warm-started through iterations 1359 -> 1683 -> 3534 -> 4219; docs/results.md, thirty-sixth to
-# forty-fourth sessions), for any Humanoid-Bimanual task, the one-hot baseline included:
-#   python train.py --task Humanoid-Bimanual --checkpoint checkpoints/Humanoid-Bimanual-crot-it4219.pt \
+# The settings the lifting bimanual policy was trained with (checkpoints/Humanoid-Bimanual-crot1-it5742.pt,
+# warm-started through iterations 1359 -> 1683 -> 3534 -> 4219 -> 5742; docs/results.md, thirty-sixth to
+# forty-fifth sessions), for any Humanoid-Bimanual task, the one-hot baseline included:
+#   python train.py --task Humanoid-Bimanual --checkpoint checkpoints/Humanoid-Bimanual-crot1-it5742.pt \
 #       cfg/recipes/bimanual_lift.yaml
 # Training only: for play and evaluation use g1_damped_arms.yaml (the held starts below would change
 # what an evaluation measures).
@@ -19,10 +19,11 @@ env:
     # The repose pose term is sharper in position; reorient gets its own, gentler one, because a
     # turn shifts the box about 3 cm, which c_pos 0.15 punishes more than the turn earns
     # (thirty-ninth session).
-    # c_rot 0.6 (0.3 up to iteration 3534) weighs tilt twice as much: at iteration 3534's errors it
-    # pays 1 cm of position like 0.06 rad of tilt, issue 4's ratio, not 0.125 rad; it moved the
-    # curriculum on from 0.67 (forty-first and forty-fourth sessions).
-    object_pose: {params: {c_pos: 0.15, c_rot: 0.6, tasks: [repose]}}
+    # c_rot 1.0 (0.3 up to iteration 3534, 0.6 up to 4219) weighs tilt more: at iteration 4219's
+    # errors it pays 1 cm of position like 0.05 rad of tilt, near issue 4's ratio, where 0.3 paid it
+    # like 0.125 rad; each step moved the curriculum on (0.67 -> 0.76 -> 0.83; forty-first,
+    # forty-fourth and forty-fifth sessions).
+    object_pose: {params: {c_pos: 0.15, c_rot: 1.0, tasks: [repose]}}
     object_pose_reorient: {func: object_pose_tracking, weight: 2.0,
                            params: {command_name: object_pose, c_pos: 0.05, eps_pos: 0.05, c_rot: 0.3,
                                     eps_rot: 0.3, tasks: [reorient]}}

@@ -26,6 +26,9 @@ class AgentCfg:
     """Actor model kwargs with ``class_name`` (e.g. RNNModel with rnn_type gru)."""
     critic: dict[str, Any] = field(default_factory=dict)
     """Critic model kwargs with ``class_name``."""
+    teacher: dict[str, Any] = field(default_factory=dict)
+    """Teacher model kwargs with ``class_name``, for distillation (``algorithm.class_name``
+    contact_explicit.rl.distillation:PolicyDistillation, whose student is ``actor``); empty for PPO."""
     logger: str = "tensorboard"
     """rsl-rl log writer: tensorboard, wandb or neptune."""
     init_at_random_ep_len: bool = True

@@ -29,6 +29,7 @@ def build_train_cfg(agent: AgentCfg) -> dict:
         "algorithm": {"class_name": "contact_explicit.rl.ppo:EntropyDecayPPO", **copy.deepcopy(agent.algorithm)},
         "actor": copy.deepcopy(agent.actor),
         "critic": copy.deepcopy(agent.critic),
+        "teacher": copy.deepcopy(agent.teacher),
         # rsl-rl's check syncs with the device three times per step; the env flags NaN on the
         # device instead and the runner checks once per iteration.
         "check_for_nan": False,
@@ -37,10 +38,12 @@ def build_train_cfg(agent: AgentCfg) -> dict:
     return cfg
 
 
-def checkpoint_signature(env) -> dict:
-    """What a checkpoint must agree with to be loaded into ``env``."""
+def checkpoint_signature(env, groups=None) -> dict:
+    """What a checkpoint must agree with to be loaded into ``env``: the sizes of the observation
+    groups its networks read (``groups``; None: all of the env's) and of the action."""
+    dims = env.observation_manager.group_dims
     return {
-        "obs_dims": {k: int(v) for k, v in env.observation_manager.group_dims.items()},
+        "obs_dims": {k: int(v) for k, v in dims.items() if groups is None or k in groups},
         "num_actions": int(env.num_actions),
     }
 
@@ -136,7 +139,7 @@ class Runner(OnPolicyRunner):
             rate = f"{fps / 1e3:.0f}k" if fps >= 1e4 else f"{fps:.0f}"  # CPU runs make a few hundred
             print(f"[{self.task_name}] it {it + 1}/{total}  {rate} steps/s "
                   f"(collect {kw['collect_time']:.2f} s, learn {kw['learn_time']:.2f} s)  reward {rew:.2f}  "
-                  f"ep len {length:.0f}  ent coef {kw['loss_dict'].get('entropy_coef', float('nan')):.4f}"
+                  f"ep len {length:.0f}  {_loss_note(kw['loss_dict'])}"
                   f"{curricula}  eta {eta / 60:.1f} min", flush=True)
 
         logger.log = concise_log
@@ -144,8 +147,15 @@ class Runner(OnPolicyRunner):
     # Checkpoints ---------------------------------------------------------------------------
 
     def save(self, path: str, infos: dict | None = None) -> None:
-        infos = {**(infos or {}), "task": self.task_name, **checkpoint_signature(self.env),
+        # The groups the saved networks read: a distillation's teacher reads more (its route).
+        read = {g for key in ("actor", "critic") for g in self.cfg["obs_groups"].get(key, [])}
+        infos = {**(infos or {}), "task": self.task_name, **checkpoint_signature(self.env, read),
                  "curriculum": self.env.curriculum_manager.state_dict()}
+        if getattr(self.alg, "saves_policy_checkpoint", False):
+            infos["slim"] = True  # networks only: PPO resumes it as it resumes any slim checkpoint
+            if self.loaded_infos.get("learning_rate") is not None:
+                # ... at the PPO rate of the checkpoint the student started from.
+                infos["learning_rate"] = self.loaded_infos["learning_rate"]
         if self.task_dict is not None:
             infos["task_cfg"] = self.task_dict
         # The task config names its robot; the robot's own YAML and MJCF may change after training.
@@ -164,7 +174,9 @@ class Runner(OnPolicyRunner):
         # rsl-rl's OnPolicyRunner.load, on the dict already read (it would read the file again).
         if self.alg.load(data, load_cfg, strict):
             self.current_learning_iteration = data["iter"]
-        if slim and infos.get("learning_rate") is not None:
+        # The recorded rate is a PPO run's; a distillation keeps its own.
+        ppo = not getattr(self.alg, "saves_policy_checkpoint", False)
+        if slim and ppo and infos.get("learning_rate") is not None:
             # Continue at the rate the run had reached, as a full checkpoint's optimizer state would:
             # late in a run the adaptive schedule sits near its 1e-5 floor, and a fresh Adam stepping
             # at the config's starting 1e-3 first undoes part of the policy (docs/results.md,
@@ -189,6 +201,13 @@ class Runner(OnPolicyRunner):
         self.alg.load(data, {"actor": True, "critic": True, "optimizer": False, "iteration": False}, True)
         self.loaded_infos = data.get("infos") or {}
         return self.loaded_infos
+
+
+def _loss_note(loss_dict: dict) -> str:
+    """The progress line's training figure: PPO's entropy coefficient, or a distillation's loss."""
+    if "behavior" in loss_dict:
+        return f"behavior loss {loss_dict['behavior']:.4f}"
+    return f"ent coef {loss_dict.get('entropy_coef', float('nan')):.4f}"
 
 
 def save_slim_checkpoint(src: str | os.PathLike, dst: str | os.PathLike) -> Path:
@@ -217,24 +236,32 @@ def read_checkpoint(path: str | os.PathLike, task_name: str | None, env, map_loc
     """The whole checkpoint dict at ``path`` (as rsl-rl saves it), read once; fails with a clear
     message when ``path`` is missing or was trained for another task (``task_name`` None: any
     task) or other observation and action sizes."""
-    path = Path(path)
-    if not path.is_file():
-        raise ConfigError(f"checkpoint '{path}' does not exist")
-    try:
-        data = torch.load(path, weights_only=False, map_location=map_location)
-    except Exception as err:
-        raise ConfigError(f"checkpoint '{path}' cannot be read: {err}") from None
+    data = read_checkpoint_file(path, map_location)
     infos = data.get("infos") or {}
     ckpt_task = infos.get("task")
     if task_name is not None and ckpt_task is not None and ckpt_task != task_name:
         raise ConfigError(f"checkpoint '{path}' was trained for task '{ckpt_task}', not '{task_name}'; "
                           f"run with --task {ckpt_task}")
     want = checkpoint_signature(env)
-    for key in ("obs_dims", "num_actions"):
-        if key in infos and infos[key] != want[key]:
+    # The env may have more observation groups than the networks read (e.g. a distillation's route).
+    fits = {"obs_dims": lambda got: all(want["obs_dims"].get(k) == v for k, v in got.items()),
+            "num_actions": lambda got: got == want["num_actions"]}
+    for key, fit in fits.items():
+        if key in infos and not fit(infos[key]):
             task = f"task '{task_name}'" if task_name else "this task"
             raise ConfigError(f"checkpoint '{path}' has {key}={infos[key]} but {task} has {want[key]}")
     return data
+
+
+def read_checkpoint_file(path: str | os.PathLike, map_location: str = "cpu") -> dict:
+    """The checkpoint dict at ``path``; a missing or unreadable file raises :class:`ConfigError`."""
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError(f"checkpoint '{path}' does not exist")
+    try:
+        return torch.load(path, weights_only=False, map_location=map_location)
+    except Exception as err:
+        raise ConfigError(f"checkpoint '{path}' cannot be read: {err}") from None
 
 
 def load_policy(env, task, checkpoint: str | os.PathLike | None, trained_for: str | None = None):
