@@ -138,6 +138,9 @@ def test_config_changes_lists_every_differing_leaf():
     new = {"a": 1, "b": {"c": (1, 2), "d": "y", "e": None}}
     assert config_changes(old, new) == [("b.d", "x", "y"), ("b.e", MISSING, None), ("gone", 3, MISSING)]
     assert config_changes(old, old) == []
+    # A field added since an old config was saved, empty by default, sets nothing: no change.
+    assert config_changes({"a": 1}, {"a": 1, "teacher": {}}) == []
+    assert config_changes({"a": 1}, {"a": 1, "teacher": {"x": 1}}) == [("teacher", MISSING, {"x": 1})]
 
 
 def test_the_readmes_task_example_builds_and_rewards(tmp_path, monkeypatch):

@@ -267,7 +267,10 @@ MISSING = "(absent)"
 
 def config_changes(old: Any, new: Any, prefix: str = "") -> list[tuple[str, Any, Any]]:
     """``(dotted key, old value, new value)`` for every leaf where two plain-data configs (as
-    :func:`to_dict` makes them) differ; a key present on one side only has ``MISSING`` on the other."""
+    :func:`to_dict` makes them) differ; a key present on one side only has ``MISSING`` on the other,
+    unless its value there is an empty mapping, which sets nothing (a field added since, e.g.)."""
+    if (old is MISSING and new == {}) or (new is MISSING and old == {}):
+        return []
     if isinstance(old, dict) and isinstance(new, dict):
         out = []
         for key in [*old, *(k for k in new if k not in old)]:
