@@ -85,6 +85,7 @@ def test_distillation_checkpoint_plays_and_resumes_ppo(tmp_path, capsys):
     assert data["infos"]["slim"]
     assert data["infos"]["obs_dims"] == {"policy": 92, "critic": 95}     # not the teacher's route
     start = torch.load(REPOSE, weights_only=False)
+    assert data["num_updates"] == start["num_updates"]     # PPO's entropy schedule goes on from there
     assert torch.equal(data["critic_state_dict"]["mlp.0.weight"], start["critic_state_dict"]["mlp.0.weight"])
     assert not torch.equal(data["actor_state_dict"]["mlp.0.weight"], start["actor_state_dict"]["mlp.0.weight"])
     # PPO, without the distillation recipe (and so without the route group), resumes from it.
@@ -93,7 +94,7 @@ def test_distillation_checkpoint_plays_and_resumes_ppo(tmp_path, capsys):
                        "cfg/recipes/bimanual_lift.yaml", "env.num_envs=4", "agent.num_steps_per_env=4",
                        "agent.algorithm.num_mini_batches=2"]) == 0
     out = capsys.readouterr().out
-    assert "resumed from" in out and "ent coef" in out
+    assert "resumed from" in out and "ent coef 0.0010" in out   # the schedule's end, where it5742 stood
 
 
 def test_bad_teacher_configs_are_rejected():

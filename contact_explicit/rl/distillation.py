@@ -110,6 +110,9 @@ class PolicyDistillation(Distillation):
         self.critic = critic.to(self.device)
         # The teachers come from their own checkpoints, loaded when the teacher is built.
         self.teacher_loaded = True
+        self.ppo_num_updates: int | None = None
+        """The PPO update count of the checkpoint the student came from, passed on so that PPO
+        resumes its entropy schedule where that run stood (not at its start)."""
 
     @staticmethod
     def construct_algorithm(obs: TensorDict, env, cfg: dict, device: str) -> PolicyDistillation:
@@ -149,7 +152,10 @@ class PolicyDistillation(Distillation):
 
     def save(self) -> dict:
         # No optimizer state: PPO could not use the student's, so the runner marks the file slim.
-        return {"actor_state_dict": self._raw_student.state_dict(), "critic_state_dict": self.critic.state_dict()}
+        saved = {"actor_state_dict": self._raw_student.state_dict(), "critic_state_dict": self.critic.state_dict()}
+        if self.ppo_num_updates is not None:
+            saved["num_updates"] = self.ppo_num_updates
+        return saved
 
     def load(self, loaded_dict: dict, load_cfg: dict | None, strict: bool) -> bool:
         """Load a policy checkpoint: its actor into the student and its critic (an optimizer state
@@ -159,6 +165,8 @@ class PolicyDistillation(Distillation):
             self._raw_student.load_state_dict(loaded_dict["actor_state_dict"], strict=strict)
         if load_cfg.get("critic"):
             self.critic.load_state_dict(loaded_dict["critic_state_dict"], strict=strict)
+        if "num_updates" in loaded_dict:
+            self.ppo_num_updates = int(loaded_dict["num_updates"])
         return bool(load_cfg.get("iteration", False))
 
 
