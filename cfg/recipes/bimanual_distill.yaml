@@ -1,17 +1,19 @@
 # One bimanual policy from two specialists (contact_explicit/rl/distillation.py): the lifting policy
 # teaches the repose envs, the box-turning policy of the thirty-sixth session the reorient envs,
-# and the student starts from the lifting policy. Add it after the recipe the student trains on:
-#   python train.py --task Humanoid-Bimanual --init_from checkpoints/Humanoid-Bimanual-crot1-it5742.pt \
-#       cfg/recipes/bimanual_lift.yaml cfg/recipes/bimanual_distill.yaml
+# and the student starts from the lifting policy. Add it after the recipe the student trains on
+# (--checkpoint continues the run's iteration count and curriculum; --init_from restarts them):
+#   python train.py --task Humanoid-Bimanual --checkpoint checkpoints/Humanoid-Bimanual-crot1-it5742.pt \
+#       --max_iterations 6042 cfg/recipes/bimanual_lift.yaml cfg/recipes/bimanual_distill.yaml
 # Its checkpoints are policy checkpoints: play them with g1_damped_arms.yaml, and resume PPO from
-# them with bimanual_lift.yaml (and agent.algorithm.learning_rate at the rate of a late run, e.g. 1.0e-5).
+# them with bimanual_lift.yaml (after --init_from, which records no rate, with
+# agent.algorithm.learning_rate at a late run's rate, e.g. 1.0e-5).
 env:
   observations:
     # Each env's task, one-hot in the command's order (repose, reorient): the teacher's route. No
     # saved network reads it.
     task: {terms: {task: {func: task_one_hot, params: {command_name: object_pose}}}}
 agent:
-  max_iterations: 300
+  max_iterations: 300   # a run from --init_from; after --checkpoint give --max_iterations (the total)
   save_interval: 50
   # rsl-rl's Distillation kwargs (the task's PPO settings are ignored): four passes over each rollout,
   # back-propagated through 12 steps at a time (eight optimizer steps per iteration).

@@ -10,10 +10,11 @@ Distilling both into one student restores it without retraining either.
 The result is an ordinary policy checkpoint of the task (``actor_state_dict`` the student,
 ``critic_state_dict`` the critic it was initialised with, marked slim: no optimizer state, so a
 resumed distillation starts a fresh Adam), so play.py, the evaluation
-scripts and a PPO resume (``train.py --checkpoint``) take it as they take any other::
+scripts and a PPO resume (``train.py --checkpoint``) take it as they take any other. Started with
+``--checkpoint`` from a PPO run, a distillation continues its iteration count and curriculum::
 
-    python train.py --task Humanoid-Bimanual --init_from checkpoints/Humanoid-Bimanual-crot1-it5742.pt \\
-        cfg/recipes/bimanual_lift.yaml cfg/recipes/bimanual_distill.yaml
+    python train.py --task Humanoid-Bimanual --checkpoint checkpoints/Humanoid-Bimanual-crot1-it5742.pt \\
+        --max_iterations 6042 cfg/recipes/bimanual_lift.yaml cfg/recipes/bimanual_distill.yaml
 """
 
 from __future__ import annotations
@@ -105,7 +106,7 @@ class PolicyDistillation(Distillation):
     saves_policy_checkpoint = True
     """Checkpoints hold no PPO optimizer state: the runner marks them slim."""
 
-    def __init__(self, student, teacher, storage, critic: nn.Module | None = None, **kwargs):
+    def __init__(self, student, teacher, storage, *, critic: nn.Module, **kwargs):
         super().__init__(student, teacher, storage, **kwargs)
         self.critic = critic.to(self.device)
         # The teachers come from their own checkpoints, loaded when the teacher is built.
