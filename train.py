@@ -96,7 +96,7 @@ def train(task, args) -> int:
 
     from contact_explicit.rl.runner import Runner, make_env
     from contact_explicit.robots.robot_cfg import robot_record
-    from contact_explicit.utils.config import to_dict
+    from contact_explicit.utils.config import ConfigError, to_dict
     from contact_explicit.rl.distributed import distributed_context
 
     dist = distributed_context(args.device, task.seed)
@@ -126,15 +126,20 @@ def train(task, args) -> int:
         infos = runner.init_from(args.init_from)
         print(f"initialised from {args.init_from} (trained for {infos.get('task', 'an unnamed task')}): "
               "networks only, a new run")
+    remaining = task.agent.max_iterations - (runner.current_learning_iteration if resume_from else 0)
+    if resume_from is not None and remaining <= 0:
+        # agent.max_iterations counts from the run's start: a resume below it would train nothing.
+        raise ConfigError(f"agent.max_iterations={task.agent.max_iterations} leaves nothing to train after "
+                          f"iteration {runner.current_learning_iteration - 1} of '{resume_from}'; give a larger "
+                          f"total, e.g. --max_iterations {runner.current_learning_iteration + task.agent.max_iterations}")
     if log_dir is not None:
         log_dir.mkdir(parents=True, exist_ok=True)
         (log_dir / "task.yaml").write_text(yaml.safe_dump(task_dict, sort_keys=False))
         (log_dir / "robot.yaml").write_text(yaml.safe_dump(robot_record(env.robot.cfg), sort_keys=False))
         print(f"logging to {log_dir}")
-    remaining = task.agent.max_iterations - (runner.current_learning_iteration if resume_from else 0)
     try:
         with _signals_interrupt():
-            runner.learn(num_learning_iterations=max(remaining, 0) if resume_from else task.agent.max_iterations,
+            runner.learn(num_learning_iterations=remaining if resume_from else task.agent.max_iterations,
                          init_at_random_ep_len=task.agent.init_at_random_ep_len and resume_from is None)
     except KeyboardInterrupt:
         # Ctrl-C, SIGINT or SIGTERM keeps the work since the last periodic checkpoint.

@@ -388,3 +388,12 @@ def test_kl_probe_finds_the_rollout_and_its_recomputation_in_agreement(capsys):
     kls = [float(v) for v in line.split(": ")[1].split()]
     assert len(kls) == 5 * 2                     # epochs x mini-batches
     assert kls[0] < 1e-6 and max(kls[1:]) > 1e-6
+
+
+def test_a_resume_with_nothing_left_to_train_is_refused(trained_run, tmp_path, capsys):
+    # agent.max_iterations counts from the run's start; the checkpoint is iteration 1 of a run of 2.
+    _, run = trained_run
+    assert train.main(["--task", "Quadruped-Velocity", "--max_iterations", "2", "--log_root", str(tmp_path),
+                       "--checkpoint", str(run / "model_1.pt"), *SMALL]) == 2
+    assert "agent.max_iterations=2 leaves nothing to train after iteration 1 of" in capsys.readouterr().err
+    assert not (tmp_path / "Quadruped-Velocity").exists()        # no empty run folder left behind

@@ -13,8 +13,6 @@ env:
     # saved network reads it.
     task: {terms: {task: {func: task_one_hot, params: {command_name: object_pose}}}}
 agent:
-  max_iterations: 300   # a run from --init_from; after --checkpoint give --max_iterations (the total)
-  save_interval: 50
   # rsl-rl's Distillation kwargs (the task's PPO settings are ignored): four passes over each rollout,
   # back-propagated through 12 steps at a time (eight optimizer steps per iteration).
   algorithm: {class_name: "contact_explicit.rl.distillation:PolicyDistillation", learning_rate: 5.0e-4,
