@@ -139,7 +139,7 @@ def train(task, args) -> int:
         print(f"logging to {log_dir}")
     try:
         with _signals_interrupt():
-            runner.learn(num_learning_iterations=remaining if resume_from else task.agent.max_iterations,
+            runner.learn(num_learning_iterations=remaining,
                          init_at_random_ep_len=task.agent.init_at_random_ep_len and resume_from is None)
     except KeyboardInterrupt:
         # Ctrl-C, SIGINT or SIGTERM keeps the work since the last periodic checkpoint.

@@ -33,7 +33,6 @@ def main(argv=None) -> int:
     p.add_argument("overrides", nargs="*", help="config overrides, as train.py takes them")
     args = p.parse_intermixed_args(argv)
 
-    import torch
     from rsl_rl.algorithms import PPO
     from rsl_rl.models.mlp_model import MLPModel
 
@@ -57,7 +56,9 @@ def main(argv=None) -> int:
               f"(the first before any step, the k-th after k - 1): {steps}", flush=True)
         return losses
 
-    iteration = int(torch.load(args.checkpoint, weights_only=False, map_location="cpu")["iter"])
+    from contact_explicit.rl.runner import read_checkpoint_file
+
+    iteration = int(read_checkpoint_file(args.checkpoint)["iter"])
     MLPModel.get_kl_divergence = recording_kl
     PPO.update = reporting_update
     try:

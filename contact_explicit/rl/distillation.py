@@ -26,6 +26,7 @@ from rsl_rl.storage import RolloutStorage
 from rsl_rl.utils import resolve_callable, resolve_obs_groups
 from tensordict import TensorDict
 
+from contact_explicit.rl.runner import read_checkpoint_file
 from contact_explicit.utils.config import ConfigError
 
 
@@ -79,15 +80,12 @@ class TaskRoutedTeacher(nn.Module):
 
 def _actor_from_checkpoint(path: str, obs: TensorDict, obs_groups: dict, obs_set: str, output_dim: int) -> nn.Module:
     """The actor of policy checkpoint ``path``, rebuilt from the agent config it records, in eval mode."""
-    from contact_explicit.rl.runner import read_checkpoint_file
-
     data = read_checkpoint_file(path)
-    actor_cfg = dict((((data.get("infos") or {}).get("task_cfg") or {}).get("agent") or {}).get("actor") or {})
+    actor_cfg = (((data.get("infos") or {}).get("task_cfg") or {}).get("agent") or {}).get("actor") or {}
     if "actor_state_dict" not in data or "class_name" not in actor_cfg:
         raise ConfigError(f"teacher checkpoint '{path}' is not a policy checkpoint that records its actor config "
                           "(infos.task_cfg.agent.actor); train it with this framework's train.py")
-    model_cls = resolve_callable(actor_cfg.pop("class_name"))
-    actor = model_cls(obs, obs_groups, obs_set, output_dim, **actor_cfg)
+    actor = _build_model(actor_cfg, obs, obs_groups, obs_set, output_dim)
     try:
         actor.load_state_dict(data["actor_state_dict"])
     except RuntimeError as err:
@@ -131,13 +129,9 @@ class PolicyDistillation(Distillation):
         groups = resolve_obs_groups(obs, groups, ["student", "teacher", "critic"])
         cfg["obs_groups"] = groups
 
-        def build(model_cfg: dict, obs_set: str, output_dim: int):
-            model_cfg = dict(model_cfg)
-            return resolve_callable(model_cfg.pop("class_name"))(obs, groups, obs_set, output_dim, **model_cfg).to(device)
-
-        student = build(cfg["actor"], "student", env.num_actions)
-        teacher = build(cfg["teacher"], "teacher", env.num_actions)
-        critic = build(cfg["critic"], "critic", 1)
+        student = _build_model(cfg["actor"], obs, groups, "student", env.num_actions).to(device)
+        teacher = _build_model(cfg["teacher"], obs, groups, "teacher", env.num_actions).to(device)
+        critic = _build_model(cfg["critic"], obs, groups, "critic", 1).to(device)
         storage = RolloutStorage("distillation", env.num_envs, cfg["num_steps_per_env"], obs, [env.num_actions], device)
         return alg_class(student, teacher, storage, critic=critic, device=device, **alg_cfg,
                          multi_gpu_cfg=cfg["multi_gpu"])
@@ -169,6 +163,12 @@ class PolicyDistillation(Distillation):
         if "num_updates" in loaded_dict:
             self.ppo_num_updates = int(loaded_dict["num_updates"])
         return bool(load_cfg.get("iteration", False))
+
+
+def _build_model(model_cfg: dict, obs: TensorDict, obs_groups: dict, obs_set: str, output_dim: int) -> nn.Module:
+    """The model that ``model_cfg`` (rsl-rl model kwargs with ``class_name``) describes, reading ``obs_set``."""
+    kwargs = {k: v for k, v in model_cfg.items() if k != "class_name"}
+    return resolve_callable(model_cfg["class_name"])(obs, obs_groups, obs_set, output_dim, **kwargs)
 
 
 def _clone_state(state):
