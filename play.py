@@ -155,7 +155,8 @@ def play(task: Any, args: argparse.Namespace, checkpoint: Path | None) -> int:
 
     print(format_table(metrics))
     if args.json:
-        write_metrics(Path(args.json), metrics, task.name, checkpoint, args)
+        write_metrics(Path(args.json), metrics, task.name, checkpoint, args,
+                      iteration=runner.current_learning_iteration if checkpoint is not None else None)
         print(f"wrote {args.json}")
     overflow = env.sim.overflow_report()
     if overflow:
@@ -351,14 +352,24 @@ def format_table(metrics: dict[str, float]) -> str:
     return "\n".join(lines)
 
 
+def file_sha256(path: Path) -> str:
+    """SHA-256 of a file's bytes, hex (as ``sha256sum`` prints it)."""
+    import hashlib
+
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
 def write_metrics(path: Path, metrics: dict[str, float], task_name: str, checkpoint: Path | None,
-                  args: argparse.Namespace) -> None:
+                  args: argparse.Namespace, iteration: int | None = None) -> None:
     """Write the metrics plus what produced them as JSON; NaN (nothing measured) becomes null."""
     from contact_explicit.utils.io import write_json
 
     data = {
         "task": task_name,
         "checkpoint": str(checkpoint) if checkpoint is not None else None,
+        # The file's content, which outlives its path (evaluations on the GPU machine read copies in /tmp).
+        "checkpoint_sha256": file_sha256(checkpoint) if checkpoint is not None else None,
+        "checkpoint_iteration": iteration,
         "num_envs": args.num_envs,
         "steps": args.steps,
         "warmup_steps": args.warmup_steps,

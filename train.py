@@ -139,8 +139,9 @@ def train(task, args) -> int:
         print(f"logging to {log_dir}")
     try:
         with _signals_interrupt():
-            runner.learn(num_learning_iterations=remaining,
-                         init_at_random_ep_len=task.agent.init_at_random_ep_len and resume_from is None)
+            # A resume too: its envs are new, and without random lengths every one of them would reset
+            # at once, episode after episode (the curriculum leaves those cut-short episodes unjudged).
+            runner.learn(num_learning_iterations=remaining, init_at_random_ep_len=task.agent.init_at_random_ep_len)
     except KeyboardInterrupt:
         # Ctrl-C, SIGINT or SIGTERM keeps the work since the last periodic checkpoint.
         if log_dir is None:

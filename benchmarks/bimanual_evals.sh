@@ -4,9 +4,10 @@
 # threshold, and unseen cylinder and sphere objects on the evaluation ranges; all at once through
 # gpu_evals.sh (1024 envs x 1050 steps: one 20 s episode per env, over 1000 episodes each).
 #
-#   bash benchmarks/bimanual_evals.sh TASK=CHECKPOINT [TASK=CHECKPOINT ...]
+#   bash benchmarks/bimanual_evals.sh TASK[.LABEL]=CHECKPOINT [TASK[.LABEL]=CHECKPOINT ...]
 #   bash benchmarks/bimanual_evals.sh Humanoid-Bimanual=checkpoints/Humanoid-Bimanual.pt \
 #        Humanoid-Bimanual-OneHot=checkpoints/Humanoid-Bimanual-OneHot.pt
+#   bash benchmarks/bimanual_evals.sh Humanoid-Bimanual.new=NEW.pt Humanoid-Bimanual.old=OLD.pt   # one task twice
 #   EXTRA="env.actions.arms.params.gravity_compensation=true" bash benchmarks/bimanual_evals.sh ...
 # EXTRA: overrides added to every evaluation (the settings a policy was trained with).
 set -uo pipefail
@@ -18,11 +19,12 @@ OOD="$OOD $P.rot_range.roll=[-1.2,1.2] $P.rot_range.pitch=[-1.2,1.2] $P.rot_rang
 O=env.scene.objects.object
 SPECS=()
 for PAIR in "$@"; do
-  TASK=${PAIR%%=*}; CKPT="${PAIR#*=} ${EXTRA:-}"
-  SPECS+=("${TASK}_train $TASK $CKPT"
-          "${TASK}_ood $TASK $CKPT $OOD"
-          "${TASK}_reorient015 $TASK $CKPT $P.tasks=[reorient] $P.rot_threshold=0.15"
-          "${TASK}_cylinder_ood $TASK $CKPT $OOD $O.shape=cylinder $O.size=[0.1,0.23]"
-          "${TASK}_sphere_ood $TASK $CKPT $OOD $O.shape=sphere $O.size=[0.1] env.terminations.object_tipped=null")
+  # NAME names the results (NAME_train, ...); a .LABEL after the task tells two checkpoints of one task apart.
+  NAME=${PAIR%%=*}; TASK=${NAME%%.*}; CKPT="${PAIR#*=} ${EXTRA:-}"
+  SPECS+=("${NAME}_train $TASK $CKPT"
+          "${NAME}_ood $TASK $CKPT $OOD"
+          "${NAME}_reorient015 $TASK $CKPT $P.tasks=[reorient] $P.rot_threshold=0.15"
+          "${NAME}_cylinder_ood $TASK $CKPT $OOD $O.shape=cylinder $O.size=[0.1,0.23]"
+          "${NAME}_sphere_ood $TASK $CKPT $OOD $O.shape=sphere $O.size=[0.1] env.terminations.object_tipped=null")
 done
 PARALLEL=${PARALLEL:-${#SPECS[@]}} bash "$(dirname "$0")/gpu_evals.sh" "${STEPS:-1050}" "${SPECS[@]}"

@@ -43,6 +43,7 @@ def velocity_env():
 def train_and_play(tmp_path, task: str, num_envs: int, play_steps: int, warmup_steps: int = 2) -> dict:
     """Train ``task`` one tiny iteration on the CPU, evaluate the checkpoint with play.py and
     return its metrics."""
+    import hashlib
     import json
 
     import play
@@ -56,4 +57,8 @@ def train_and_play(tmp_path, task: str, num_envs: int, play_steps: int, warmup_s
     assert play.main(["--task", task, "--checkpoint", str(run / "model_0.pt"), "--num_envs", "2",
                       "--steps", str(play_steps), "--warmup_steps", str(warmup_steps), "--device", "cpu",
                       "--json", str(out)]) == 0
-    return json.loads(out.read_text())["metrics"]
+    data = json.loads(out.read_text())
+    # The checkpoint is named by content and iteration too: evaluations often read a copy in /tmp.
+    assert data["checkpoint_sha256"] == hashlib.sha256((run / "model_0.pt").read_bytes()).hexdigest()
+    assert data["checkpoint_iteration"] == 0
+    return data["metrics"]

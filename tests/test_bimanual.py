@@ -470,7 +470,10 @@ def test_range_curriculum_starts_with_a_short_lift_and_moves_each_env_by_its_epi
         assert mean == pytest.approx(float(cmd.range_scale.mean()))   # the logged value
         return cmd.range_scale.tolist()
 
-    # 3 goals widen by a tenth, none narrows (not below start), 1-2 keep; only ended episodes count.
+    # An env's first episode, cut short by training's random start lengths, is not judged ...
+    assert episodes_end([3, 5, 3, 3], [True, True, True, False]) == pytest.approx([0.0] * 4)
+    assert episodes_end([3, 3, 3, 3], [False, False, False, True]) == pytest.approx([0.0] * 4)
+    # ... the next are: 3 goals widen by a tenth, none narrows (not below start), 1-2 keep; only ended episodes count.
     assert episodes_end([3, 5, 0, 3], [True, True, True, False]) == pytest.approx([0.1, 0.1, 0.0, 0.0])
     d, _ = _target_offsets(cmd)
     assert (d[:, :2, 1].abs() <= 0.015 + 1e-6).all() and (d[:, :2, 2] <= 0.07 + 1e-6).all()
@@ -495,6 +498,8 @@ def test_range_curriculum_draws_a_share_of_episodes_on_the_full_ranges_that_leav
     term = env.curriculum_manager.terms["repose_ranges"]
     assert not cmd.full_range.any()                               # before any episode has ended: the scale's
     cmd.task[:] = 0
+    term(env, torch.tensor([True] * 4))                           # the first episodes, not judged
+    cmd.full_range[:] = False
     cmd.metrics["pose_goals_reached"][:] = torch.tensor([3.0, 3.0, 0.0, 0.0])
     term(env, torch.tensor([True, True, True, False]))
     # Judged at their scale (0.0) and then drawn for the full ranges (share 1): only ended envs.

@@ -397,3 +397,25 @@ def test_a_resume_with_nothing_left_to_train_is_refused(trained_run, tmp_path, c
                        "--checkpoint", str(run / "model_1.pt"), *SMALL]) == 2
     assert "agent.max_iterations=2 leaves nothing to train after iteration 1 of" in capsys.readouterr().err
     assert not (tmp_path / "Quadruped-Velocity").exists()        # no empty run folder left behind
+
+
+@pytest.mark.parametrize("random_lengths", [True, False])
+def test_a_resume_starts_its_envs_at_random_episode_lengths(trained_run, tmp_path, monkeypatch, random_lengths):
+    # A resumed call builds new envs: without random lengths all of them would reset together.
+    _, run = trained_run
+    seen = []
+    original = Runner.learn
+
+    def learn(self, *args, **kwargs):
+        original(self, *args, **kwargs)
+        seen.append(self.env.episode_length_buf.clone())
+
+    monkeypatch.setattr(Runner, "learn", learn)
+    assert train.main(["--task", "Quadruped-Velocity", "--max_iterations", "3", "--log_root", str(tmp_path),
+                       "--checkpoint", str(run / "model_1.pt"), *SMALL,
+                       f"agent.init_at_random_ep_len={str(random_lengths).lower()}"]) == 0
+    (lengths,) = seen
+    if random_lengths:
+        assert len(set(lengths.tolist())) > 1                   # spread over the episode
+    else:
+        assert lengths.tolist() == [4] * 4                      # one iteration of 4 steps, all from 0

@@ -40,7 +40,9 @@ class PoseRangeCurriculum(ManagerTerm):
     the episodes, drawn per episode, takes its targets from the full ranges instead and does not
     move its environment's scale: training then keeps seeing the targets past the curriculum, where
     a policy trained on the curriculum's ranges alone fails (docs/results.md, forty-first
-    session). The logged value is the mean scale; the
+    session). An environment's first episode is not judged: training starts, and resumes, with
+    random episode lengths (``AgentCfg.init_at_random_ep_len``), which cut it short. The logged
+    value is the mean scale; the
     scales are saved in checkpoints and restored on resume. Play and evaluation drop curricula
     (``play.py``), so they see the task's full ranges.
     """
@@ -72,6 +74,8 @@ class PoseRangeCurriculum(ManagerTerm):
                               f"and 0 <= full_range_share <= 1; got {p}")
         self.command = cmd
         cmd.set_range_scale(p.start)
+        # (num_envs,) bool: the env has ended an episode since it was built, so its current one is whole.
+        self._ended_one = torch.zeros(cmd.num_envs, dtype=torch.bool, device=self.device)
 
     def state_dict(self) -> dict:
         scale = self.command.range_scale
@@ -93,7 +97,8 @@ class PoseRangeCurriculum(ManagerTerm):
     def __call__(self, env: "ManagerBasedRlEnv", env_mask: torch.Tensor) -> torch.Tensor:
         p, cmd = self.params, self.command
         # Judged at the scale it ran at: an episode on the full ranges says nothing of its scale.
-        ended = env_mask & (cmd.task == 0) & ~cmd.full_range
+        ended = env_mask & self._ended_one & (cmd.task == 0) & ~cmd.full_range
+        self._ended_one |= env_mask
         goals = cmd.metrics["pose_goals_reached"]
         change = torch.where(ended & (goals >= p.success_goals), p.step,
                              torch.where(ended & (goals < p.failure_goals), -p.step, 0.0))
