@@ -32,7 +32,7 @@ class AgentCfg:
     logger: str = "tensorboard"
     """rsl-rl log writer: tensorboard, wandb or neptune."""
     init_at_random_ep_len: bool = True
-    """Start training with random episode lengths to decorrelate resets."""
+    """Start training (a fresh run or a resume) with random episode lengths to decorrelate resets."""
     float32_matmul_precision: Literal["highest", "high", "medium"] = "highest"
     """``torch.set_float32_matmul_precision`` while this agent trains or plays: "high" lets float32
     matrix products use TF32 tensor cores on GPUs that have them (a process-wide setting)."""
