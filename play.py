@@ -352,17 +352,10 @@ def format_table(metrics: dict[str, float]) -> str:
     return "\n".join(lines)
 
 
-def file_sha256(path: Path) -> str:
-    """SHA-256 of a file's bytes, hex (as ``sha256sum`` prints it)."""
-    import hashlib
-
-    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
-
-
 def write_metrics(path: Path, metrics: dict[str, float], task_name: str, checkpoint: Path | None,
                   args: argparse.Namespace, iteration: int | None = None) -> None:
     """Write the metrics plus what produced them as JSON; NaN (nothing measured) becomes null."""
-    from contact_explicit.utils.io import write_json
+    from contact_explicit.utils.io import file_sha256, write_json
 
     data = {
         "task": task_name,

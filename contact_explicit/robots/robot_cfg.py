@@ -7,13 +7,13 @@ joint names to a value; the first pattern that fully matches a joint wins.
 
 from __future__ import annotations
 
-import hashlib
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import mujoco
 
 from contact_explicit.utils.config import ConfigError, from_dict, load_yaml, to_dict
+from contact_explicit.utils.io import file_sha256
 
 #: Integrators a robot's gains or a task may ask for (mujoco-warp also has RK4, which contacts make costly).
 INTEGRATORS = {"euler": mujoco.mjtIntegrator.mjINT_EULER, "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST}
@@ -113,5 +113,5 @@ def robot_record(cfg: RobotCfg) -> dict:
     """The robot as a checkpoint records it: its config as plain data plus a digest of its MJCF
     file, so that a policy played on a robot changed since training (a new spawn height, other
     gains, an edited model) says so."""
-    digest = hashlib.sha256(cfg.mjcf_path.read_bytes()).hexdigest()[:16] if cfg.mjcf_path.is_file() else None
+    digest = file_sha256(cfg.mjcf_path)[:16] if cfg.mjcf_path.is_file() else None
     return {**to_dict(cfg), "mjcf_sha256": digest}

@@ -1,7 +1,9 @@
-"""Result files: JSON that stays valid (non-finite numbers become null) and is never half-written."""
+"""Result files: JSON that stays valid (non-finite numbers become null) and is never half-written;
+file digests that name what produced a result."""
 
 from __future__ import annotations
 
+import hashlib
 import json
 import math
 import os
@@ -32,3 +34,8 @@ def write_json(path: str | Path, data: Any) -> Path:
     tmp.write_text(text)
     os.replace(tmp, path)  # a reader never sees a truncated file
     return path
+
+
+def file_sha256(path: str | Path) -> str:
+    """SHA-256 of a file's bytes, hex (as ``sha256sum`` prints it)."""
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
