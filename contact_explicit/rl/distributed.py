@@ -2,7 +2,8 @@
 
 rsl-rl's runner enables its distributed PPO by itself when ``WORLD_SIZE > 1`` (NCCL gradient
 averaging); each rank builds its own environments on ``cuda:LOCAL_RANK`` with its own seed and
-only rank 0 logs and saves.
+only rank 0 logs and saves. ``--device cpu`` runs every rank on the CPU instead, averaging
+over gloo (``Runner``): slow, but the same code path, for tests and debugging without GPUs.
 """
 
 from __future__ import annotations
@@ -53,10 +54,13 @@ def distributed_context(device: str, seed: int, environ: dict | None = None) -> 
     rank = int(env.get("RANK", "0"))
     local_rank = int(env.get("LOCAL_RANK", "0"))
     if world_size > 1:
-        if device not in ("auto", "cuda") and device != f"cuda:{local_rank}":
+        if device == "cpu":
+            pass  # CPU processes, gradients averaged over gloo: the distributed path without GPUs
+        elif device not in ("auto", "cuda") and device != f"cuda:{local_rank}":
             raise ConfigError(f"--device {device} conflicts with torchrun: rank {rank} must use cuda:{local_rank} "
-                              "(pass --device auto or cuda)")
-        device = f"cuda:{local_rank}"
+                              "(pass --device auto or cuda, or cpu for CPU processes)")
+        else:
+            device = f"cuda:{local_rank}"
         set_nccl_defaults(env)
     else:
         # Imported here: play.py and train.py import this module before they may choose MuJoCo's

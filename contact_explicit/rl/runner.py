@@ -68,6 +68,20 @@ class Runner(OnPolicyRunner):
             raise ConfigError(f"agent config: {err} (check agent.algorithm / agent.actor / agent.critic keys)") from None
         self._wrap_logger()
 
+    def _configure_multi_gpu(self) -> None:
+        """rsl-rl's torchrun setup (NCCL, one GPU per rank); ranks on the CPU (``--device cpu``)
+        join a gloo process group instead, and rsl-rl's gradient averaging runs over it."""
+        if self.device != "cpu" or int(os.getenv("WORLD_SIZE", "1")) <= 1:
+            return super()._configure_multi_gpu()
+        self.gpu_world_size = int(os.environ["WORLD_SIZE"])
+        self.is_distributed = True
+        self.gpu_local_rank = int(os.getenv("LOCAL_RANK", "0"))
+        self.gpu_global_rank = int(os.getenv("RANK", "0"))
+        self.cfg["multi_gpu"] = {"global_rank": self.gpu_global_rank, "local_rank": self.gpu_local_rank,
+                                 "world_size": self.gpu_world_size}
+        torch.distributed.init_process_group(backend="gloo", rank=self.gpu_global_rank,
+                                             world_size=self.gpu_world_size)
+
     # Progress ------------------------------------------------------------------------------
 
     def _wrap_logger(self) -> None:
