@@ -54,12 +54,11 @@ def distributed_context(device: str, seed: int, environ: dict | None = None) -> 
     rank = int(env.get("RANK", "0"))
     local_rank = int(env.get("LOCAL_RANK", "0"))
     if world_size > 1:
-        if device == "cpu":
-            pass  # CPU processes, gradients averaged over gloo: the distributed path without GPUs
-        elif device not in ("auto", "cuda") and device != f"cuda:{local_rank}":
-            raise ConfigError(f"--device {device} conflicts with torchrun: rank {rank} must use cuda:{local_rank} "
-                              "(pass --device auto or cuda, or cpu for CPU processes)")
-        else:
+        # "cpu" keeps every rank on the CPU (gloo averages the gradients): the path without GPUs.
+        if device != "cpu":
+            if device not in ("auto", "cuda") and device != f"cuda:{local_rank}":
+                raise ConfigError(f"--device {device} conflicts with torchrun: rank {rank} must use cuda:{local_rank} "
+                                  "(pass --device auto or cuda, or cpu for CPU processes)")
             device = f"cuda:{local_rank}"
         set_nccl_defaults(env)
     else:
