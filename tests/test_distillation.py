@@ -8,6 +8,7 @@ import io
 
 import pytest
 import torch
+from tensordict import TensorDict
 
 import train
 from contact_explicit.rl.runner import Runner, load_policy, make_env
@@ -17,6 +18,8 @@ from contact_explicit.utils.config import ConfigError
 REPOSE = "checkpoints/Humanoid-Bimanual-crot1-it5742.pt"
 REORIENT = "checkpoints/Humanoid-Bimanual-rsi-it1359.pt"
 RECIPES = ["cfg/recipes/bimanual_lift.yaml", "cfg/recipes/bimanual_distill.yaml"]
+ONEHOT_RECIPES = ["cfg/recipes/bimanual_lift.yaml", "cfg/recipes/bimanual_onehot_distill.yaml"]
+CONTACT_EXPLICIT = "checkpoints/Humanoid-Bimanual-distill-gpu-it6712.pt"
 SMALL = ["env.num_envs=4", "agent.num_steps_per_env=4", "agent.algorithm.gradient_length=4"]
 
 
@@ -98,8 +101,12 @@ def test_distillation_checkpoint_plays_and_resumes_ppo(tmp_path, capsys):
 
 
 def test_bad_teacher_configs_are_rejected():
-    with pytest.raises(ConfigError, match=r"teacher checkpoints: 1 given, but observation group 'task' has 2 columns"):
-        _distill_runner(f"agent.teacher.checkpoints=[{REPOSE}]")
+    with pytest.raises(ConfigError, match=r"teacher checkpoints: 3 given, but observation group 'task' has 2 columns"):
+        _distill_runner(f"agent.teacher.checkpoints=[{REPOSE},{REPOSE},{REORIENT}]")
+    with pytest.raises(ConfigError, match=r"teacher checkpoints: none given"):
+        _distill_runner("agent.teacher.checkpoints=[]")
+    with pytest.raises(ConfigError, match="checkpoint 'nope.pt' does not exist"):
+        _distill_runner("agent.algorithm.critic_from=nope.pt")
     with pytest.raises(ConfigError, match=r"teacher route_group 'tasks' is not an observation group of the env"):
         _distill_runner("agent.teacher.route_group=tasks")
     with pytest.raises(ConfigError, match="checkpoint 'nope.pt' does not exist"):
@@ -122,3 +129,39 @@ def test_a_distillation_resumed_from_a_ppo_checkpoint_keeps_its_curriculum_and_i
     assert start > 0.5
     assert data["infos"]["learning_rate"] == pytest.approx(1e-5)    # for the PPO run that follows
 
+
+
+def test_the_one_hot_student_is_taught_from_the_contact_explicit_observations():
+    # The student sees the one-hot task id and the object's size; its teacher, the contact-explicit
+    # policy, sees the contact goals through a group of its own, noise-free, and labels each env
+    # exactly as that policy acts on its own task's observations.
+    torch.manual_seed(0)
+    task = load_task("Humanoid-Bimanual-OneHot", [*ONEHOT_RECIPES, *SMALL])
+    ce = load_task("Humanoid-Bimanual", ["cfg/recipes/g1_damped_arms.yaml", "env.num_envs=4"])
+    taught = task.env.observations["teacher"]
+    policy_terms = ce.env.observations["policy"].terms
+    assert not taught.enable_corruption and list(taught.terms) == list(policy_terms)
+    for name, term in policy_terms.items():       # the same terms in the same order, the noise left out
+        assert (taught.terms[name].func, taught.terms[name].params, taught.terms[name].scale) == \
+            (term.func, term.params, term.scale), name
+    assert "contact_locations" not in task.env.observations["policy"].terms
+    env = make_env(task, device="cpu", verbose=False)
+    with contextlib.redirect_stdout(io.StringIO()):
+        runner = Runner(env, task.agent, task.name, None, "cpu")
+    obs = env.get_observations()
+    assert obs["teacher"].shape[-1] == 92 and obs["policy"].shape[-1] != 92
+    ce_env = make_env(ce, device="cpu", verbose=False)
+    _, policy = load_policy(ce_env, ce, CONTACT_EXPLICIT)
+    policy.reset()
+    runner.alg.teacher.reset()
+    with torch.no_grad():
+        expected = policy(TensorDict({"policy": obs["teacher"]}, batch_size=[env.num_envs]))
+        got = runner.alg.teacher(obs)
+    assert torch.equal(got, expected)
+    # The critic starts as the teacher's (the student's actor cannot take its weights), for PPO after.
+    saved = torch.load(CONTACT_EXPLICIT, weights_only=False)["critic_state_dict"]
+    assert all(torch.equal(v, saved[k]) for k, v in runner.alg.critic.state_dict().items())
+    # ... and the student is fresh, exploring at the recipe's 0.2.
+    assert torch.allclose(runner.alg.student.distribution.std_param, torch.full((env.num_actions,), 0.2))
+    # The curriculum starts where the teacher's stood.
+    assert float(env.command_manager.get("object_pose").range_scale.min()) == pytest.approx(0.75)

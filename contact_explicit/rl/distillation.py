@@ -37,22 +37,29 @@ class TaskRoutedTeacher(nn.Module):
     with the one-hot, so the step needs no host sync.
 
     ``checkpoints`` lists a policy checkpoint per one-hot column, in the column order (for the
-    bimanual tasks: repose, reorient). Each actor is rebuilt from the model config its checkpoint
-    records and reads the observation groups of the student (``obs_groups[obs_set]``)."""
+    bimanual tasks: repose, reorient), or a single one that teaches every env (no route). Each actor
+    is rebuilt from the model config its checkpoint records and reads the teacher's observation
+    groups (``obs_groups[obs_set]``): the student's, unless the agent's ``obs_groups`` names
+    ``teacher`` groups of its own (a student that sees less than its teacher, e.g. the one-hot
+    baseline taught by the contact-explicit policy)."""
 
     is_recurrent: bool = True
 
     def __init__(self, obs: TensorDict, obs_groups: dict[str, list[str]], obs_set: str, output_dim: int,
-                 checkpoints: list[str], route_group: str = "task"):
+                 checkpoints: list[str], route_group: str | None = "task"):
         super().__init__()
-        if route_group not in obs.keys():
-            raise ConfigError(f"teacher route_group '{route_group}' is not an observation group of the env; "
-                              f"groups: {sorted(obs.keys())}")
-        num_routes = obs[route_group].shape[-1]
-        if len(checkpoints) != num_routes:
-            raise ConfigError(f"teacher checkpoints: {len(checkpoints)} given, but observation group "
-                              f"'{route_group}' has {num_routes} columns (one checkpoint per task)")
-        self.route_group = route_group
+        if not checkpoints:
+            raise ConfigError("teacher checkpoints: none given (one policy checkpoint per task, or one for all)")
+        if len(checkpoints) > 1:
+            if route_group not in obs.keys():
+                raise ConfigError(f"teacher route_group '{route_group}' is not an observation group of the env; "
+                                  f"groups: {sorted(obs.keys())}")
+            num_routes = obs[route_group].shape[-1]
+            if len(checkpoints) != num_routes:
+                raise ConfigError(f"teacher checkpoints: {len(checkpoints)} given, but observation group "
+                                  f"'{route_group}' has {num_routes} columns (one checkpoint per task, or one for all)")
+        # One checkpoint teaches every env: no route to read.
+        self.route_group = route_group if len(checkpoints) > 1 else None
         groups = {obs_set: list(obs_groups[obs_set])}
         self.teachers = nn.ModuleList(_actor_from_checkpoint(path, obs, groups, obs_set, output_dim)
                                       for path in checkpoints)
@@ -62,6 +69,8 @@ class TaskRoutedTeacher(nn.Module):
     def forward(self, obs: TensorDict, masks: torch.Tensor | None = None, hidden_state=None,
                 stochastic_output: bool = False) -> torch.Tensor:
         """Deterministic actions (num_envs, num_actions), each env's from its task's actor."""
+        if self.route_group is None:
+            return self.teachers[0](obs)
         actions = torch.stack([teacher(obs) for teacher in self.teachers])        # (tasks, num_envs, num_actions)
         route = obs[self.route_group].to(actions.dtype)                            # (num_envs, tasks), one-hot
         return torch.einsum("tna,nt->na", actions, route)
@@ -99,7 +108,9 @@ class PolicyDistillation(Distillation):
     along unchanged, so that its checkpoints are policy checkpoints (``actor_state_dict``,
     ``critic_state_dict``) that play and that PPO resumes. Config: the agent's ``actor`` and
     ``critic``, ``teacher`` (e.g. :class:`TaskRoutedTeacher` with its checkpoints), and
-    ``algorithm`` with Distillation's kwargs (others, such as PPO's, are ignored)."""
+    ``algorithm`` with Distillation's kwargs (others, such as PPO's, are ignored) plus
+    ``critic_from``, a policy checkpoint whose critic the run starts with (for a student built
+    from scratch; ``--init_from`` and ``--checkpoint`` load actor and critic together)."""
 
     saves_policy_checkpoint = True
     """Checkpoints hold no PPO optimizer state: the runner marks them slim."""
@@ -123,15 +134,19 @@ class PolicyDistillation(Distillation):
         if not cfg.get("teacher"):
             raise ConfigError("distillation needs agent.teacher (a model config with class_name, e.g. "
                               "contact_explicit.rl.distillation:TaskRoutedTeacher with its checkpoints)")
+        critic_from = alg_cfg.pop("critic_from", None)
         groups = dict(cfg["obs_groups"])
-        # The student is the runner's actor, and the teachers read what it reads.
-        groups["student"] = groups["teacher"] = groups.get("actor", ["policy"])
+        # The student is the runner's actor; the teachers read what it reads unless given their own groups.
+        groups["student"] = groups.get("actor", ["policy"])
+        groups.setdefault("teacher", groups["student"])
         groups = resolve_obs_groups(obs, groups, ["student", "teacher", "critic"])
         cfg["obs_groups"] = groups
 
         student = _build_model(cfg["actor"], obs, groups, "student", env.num_actions).to(device)
         teacher = _build_model(cfg["teacher"], obs, groups, "teacher", env.num_actions).to(device)
         critic = _build_model(cfg["critic"], obs, groups, "critic", 1).to(device)
+        if critic_from is not None:
+            _load_critic(critic, critic_from)
         storage = RolloutStorage("distillation", env.num_envs, cfg["num_steps_per_env"], obs, [env.num_actions], device)
         return alg_class(student, teacher, storage, critic=critic, device=device, **alg_cfg,
                          multi_gpu_cfg=cfg["multi_gpu"])
@@ -163,6 +178,20 @@ class PolicyDistillation(Distillation):
         if "num_updates" in loaded_dict:
             self.ppo_num_updates = int(loaded_dict["num_updates"])
         return bool(load_cfg.get("iteration", False))
+
+
+def _load_critic(critic: nn.Module, path: str) -> None:
+    """Initialise ``critic`` (with its normaliser) from policy checkpoint ``path``: a student that
+    starts from scratch, because its actor cannot take another task's weights, still gets a critic
+    that knows the returns, so PPO can take over from the distillation."""
+    data = read_checkpoint_file(path)
+    if "critic_state_dict" not in data:
+        raise ConfigError(f"agent.algorithm.critic_from: '{path}' is not a policy checkpoint (no critic_state_dict)")
+    try:
+        critic.load_state_dict(data["critic_state_dict"])
+    except RuntimeError as err:
+        raise ConfigError(f"agent.algorithm.critic_from: the critic of '{path}' does not fit this task's "
+                          f"critic observations: {err}") from None
 
 
 def _build_model(model_cfg: dict, obs: TensorDict, obs_groups: dict, obs_set: str, output_dim: int) -> nn.Module:
