@@ -111,7 +111,7 @@ def test_bad_teacher_configs_are_rejected():
         _distill_runner("agent.teacher.route_group=tasks")
     with pytest.raises(ConfigError, match="checkpoint 'nope.pt' does not exist"):
         _distill_runner(f"agent.teacher.checkpoints=[nope.pt,{REORIENT}]")
-    with pytest.raises(ConfigError, match="does not fit the student's observations"):
+    with pytest.raises(ConfigError, match="does not fit the teacher's observations"):
         _distill_runner("env.observations.policy.terms.base_height={func: base_height}")
 
 

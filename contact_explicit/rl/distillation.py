@@ -98,7 +98,7 @@ def _actor_from_checkpoint(path: str, obs: TensorDict, obs_groups: dict, obs_set
     try:
         actor.load_state_dict(data["actor_state_dict"])
     except RuntimeError as err:
-        raise ConfigError(f"teacher checkpoint '{path}' does not fit the student's observations "
+        raise ConfigError(f"teacher checkpoint '{path}' does not fit the teacher's observations "
                           f"{obs_groups[obs_set]} and {output_dim} actions: {err}") from None
     return actor.eval()
 
