@@ -78,6 +78,28 @@ def test_base_chain(tmp_path):
         load_yaml(tmp_path / "missing.yaml")
 
 
+def test_copy_of_takes_a_part_of_another_file_as_a_mappings_base(tmp_path):
+    (tmp_path / "tasks").mkdir()
+    (tmp_path / "tasks" / "a.yaml").write_text("x: {y: 1}\n")
+    # The named file's own base chain counts: the copy is of what that file means.
+    (tmp_path / "tasks" / "t.yaml").write_text("base: a.yaml\nenv: {obs: {policy: {terms: {p: 1, q: 2}, noise: true}}}\n")
+    (tmp_path / "r.yaml").write_text(
+        "env: {obs: {teacher: {copy_of: 'tasks/t.yaml#env.obs.policy', noise: false, terms: {q: 3}}}}\n")
+    assert load_yaml(tmp_path / "r.yaml") == {"env": {"obs": {"teacher": {"terms": {"p": 1, "q": 3}, "noise": False}}}}
+    (tmp_path / "s.yaml").write_text("g: {copy_of: 'tasks/t.yaml#x.y'}\n")
+    with pytest.raises(ConfigError, match=r"copy_of 'tasks/t.yaml#x.y' names a int, not a mapping"):
+        load_yaml(tmp_path / "s.yaml")
+    (tmp_path / "s.yaml").write_text("g: {copy_of: 'tasks/t.yaml#env.obs.polcy'}\n")
+    with pytest.raises(ConfigError, match=r"no key 'env.obs.polcy' in tasks/t.yaml \(did you mean 'policy'\?\)"):
+        load_yaml(tmp_path / "s.yaml")
+    (tmp_path / "s.yaml").write_text("g: {copy_of: 'tasks/t.yaml'}\n")
+    with pytest.raises(ConfigError, match=r"copy_of must be 'FILE#dotted.key'.*got 'tasks/t.yaml'"):
+        load_yaml(tmp_path / "s.yaml")
+    (tmp_path / "s.yaml").write_text("g: {copy_of: 'tasks/none.yaml#x'}\n")
+    with pytest.raises(ConfigError, match=r"none.yaml' does not exist"):
+        load_yaml(tmp_path / "s.yaml")
+
+
 def test_a_yaml_file_in_the_overrides_merges_in_order(tmp_path):
     (tmp_path / "base.yaml").write_text("a: {c: 3}\n")
     (tmp_path / "recipe.yaml").write_text("base: base.yaml\na: {b: 2, d: {e: 4}}\n")

@@ -12,23 +12,8 @@ base: bimanual_distill.yaml
 env:
   observations:
     task: null   # one teacher for both tasks: no route
-    # Humanoid-Bimanual's policy group, term for term (tests/test_distillation.py checks it), noise-free:
-    # the labels come from the state as it is.
-    teacher:
-      enable_corruption: false
-      terms:
-        arm_joint_pos: {func: joint_pos_rel, params: {joints: ".*_(shoulder|elbow|wrist).*_joint"}}
-        arm_joint_vel: {func: joint_vel, params: {joints: ".*_(shoulder|elbow|wrist).*_joint"}, scale: 0.05}
-        object_pos: {func: object_pos_b, params: {object_name: object}}
-        object_quat: {func: object_quat_b, params: {object_name: object}}
-        object_lin_vel: {func: object_lin_vel_b, params: {object_name: object}}
-        object_ang_vel: {func: object_ang_vel_b, params: {object_name: object}, scale: 0.25}
-        contact_indicators: {func: contact_indicators, params: {command_name: object_pose}}
-        contact_locations: {func: contact_locations_b, params: {command_name: object_pose}}
-        time_left: {func: contact_time_left, params: {command_name: object_pose}}
-        contact_error: {func: contact_goal_error_b, params: {command_name: object_pose}}
-        goal_delta: {func: object_goal_delta, params: {command_name: object_pose}}
-        actions: {func: last_action}
+    # Humanoid-Bimanual's policy group, noise-free: the labels come from the state as it is.
+    teacher: {copy_of: "../tasks/humanoid_bimanual.yaml#env.observations.policy", enable_corruption: false}
   curriculum:
     # The teacher's targets: its curriculum stood at 0.75 of the ranges (0.748 at iteration 6712).
     # A student from scratch reaches no goal at first and would stay at the curriculum's first, tiny

@@ -1,7 +1,9 @@
 """Typed configuration: dataclasses filled from YAML with strict key and type checking.
 
 Every task's settings live in YAML under ``cfg/``. A YAML file may name a ``base:`` file
-whose contents it extends (deep merge). In a mapping of configs (terms, observation groups,
+whose contents it extends (deep merge), and any mapping in it may name a part of another file as
+its own base (``copy_of: ../tasks/humanoid_bimanual.yaml#env.observations.policy``), so a
+recipe can reuse another task's observation group without restating it. In a mapping of configs (terms, observation groups,
 objects) an entry set to ``null`` is removed; elsewhere ``null`` is the value None. Dotted CLI
 overrides (``env.sim.dt=0.004``) and YAML files of partial settings (``cfg/recipes/*.yaml``) are
 applied to the raw mapping before validation, so a typo in an override is reported exactly like
@@ -60,10 +62,42 @@ def load_yaml(path: str | Path) -> dict:
         raise ConfigError(f"config file '{path}' is not valid YAML: {err}") from None
     if not isinstance(data, dict):
         raise ConfigError(f"config file '{path}' must hold a mapping, got {type(data).__name__}")
+    data = _resolve_copies(data, path)
     base = data.pop("base", None)
     if base is not None:
         data = deep_merge(load_yaml(path.parent / base), data)
     return data
+
+
+#: Key of a mapping that takes a part of another YAML file as its base: ``FILE#dotted.key``.
+COPY_KEY = "copy_of"
+
+
+def _resolve_copies(node: Any, path: Path) -> Any:
+    """``node`` with every mapping that holds :data:`COPY_KEY` replaced by the named part of the
+    named file (its path relative to ``path``'s folder) updated by the mapping's other keys."""
+    if isinstance(node, list):
+        return [_resolve_copies(v, path) for v in node]
+    if not isinstance(node, dict):
+        return node
+    node = {k: _resolve_copies(v, path) for k, v in node.items()}
+    ref = node.pop(COPY_KEY, None)
+    if ref is None:
+        return node
+    if not isinstance(ref, str) or "#" not in ref:
+        raise ConfigError(f"{path}: {COPY_KEY} must be 'FILE#dotted.key' (e.g. "
+                          f"'../tasks/humanoid_bimanual.yaml#env.observations.policy'), got {ref!r}")
+    file, key = ref.split("#", 1)
+    part: Any = load_yaml(path.parent / file)
+    for i, name in enumerate(key.split(".")):
+        if not isinstance(part, dict) or name not in part:
+            where = ".".join(key.split(".")[: i + 1])
+            raise ConfigError(f"{path}: {COPY_KEY} '{ref}': no key '{where}' in {file}"
+                              + _suggest(name, part.keys() if isinstance(part, dict) else []))
+        part = part[name]
+    if not isinstance(part, dict):
+        raise ConfigError(f"{path}: {COPY_KEY} '{ref}' names a {type(part).__name__}, not a mapping")
+    return deep_merge(part, node)
 
 
 def apply_overrides(data: dict, overrides: typing.Sequence[str]) -> dict:
