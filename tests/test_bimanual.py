@@ -19,6 +19,7 @@ from contact_explicit.utils.config import ConfigError
 from contact_explicit.utils.math import (
     quat_angle_error,
     quat_apply,
+    quat_conjugate,
     quat_from_euler_xyz,
     quat_mul,
     yaw_from_quat,
@@ -1065,3 +1066,71 @@ def test_error_axes_put_a_yaw_target_on_the_vertical_axis(tmp_path):
                                    "env.commands.object_pose.params.rot_range={roll: [0.0, 0.0], pitch: [0.0, 0.0], yaw: [-0.6, 0.6]}"]) == 0
     x, y, z = json.loads(out.read_text())["mean_abs_rotvec_xyz"]
     assert 0.1 < z < 0.6 and max(x, y) < z / 2, (x, y, z)
+
+
+def _pitch_quat(angle: float, axis: int = 1) -> torch.Tensor:
+    """Unit quaternion (w first), a turn of ``angle`` about world axis ``axis`` (0 x, 1 y, 2 z), (4,)."""
+    q = torch.zeros(4)
+    q[0], q[1 + axis] = math.cos(angle / 2), math.sin(angle / 2)
+    return q
+
+
+def test_a_hanging_grip_holds_where_the_target_hangs_the_box_below_its_grip_axis():
+    torch.manual_seed(0)
+    env = make_env(small_task("Humanoid-Bimanual", 3, ("env.commands.object_pose.params.repose_grip=hanging",)),
+                   device="cpu", verbose=False)
+    env.reset()
+    cmd, obj = env.command_manager.get("object_pose"), env.objects["object"]
+    cmd.task.copy_(torch.tensor([0, 0, 1]))                                  # repose, repose, reorient
+    # Env 0: pitched 0.3 about y (the grip axis), then rolled 0.4 about x; env 1: yawed 0.5 after
+    # the same pitch (a turn about the vertical leaves the hanging grip alone), then level.
+    pitch, roll, yaw = _pitch_quat(0.3, 1), _pitch_quat(0.4, 0), _pitch_quat(0.5, 2)
+    cmd.target_quat[0], cmd.next_target_quat[0] = pitch, roll
+    cmd.target_quat[1], cmd.next_target_quat[1] = quat_mul(yaw[None], pitch[None])[0], torch.tensor([1.0, 0, 0, 0])
+    cmd.refresh()
+    local = quat_apply(quat_conjugate(obj.quat_w)[:, None].expand(-1, 2, -1), cmd.location - obj.pos_w[:, None])
+    next_local = quat_apply(quat_conjugate(obj.quat_w)[:, None].expand(-1, 2, -1), cmd.next_location - obj.pos_w[:, None])
+    # By hand: up in the frame of a box pitched by 0.3 about y is (-sin 0.3, 0, cos 0.3), so the
+    # 4 cm grip turns to (-0.04 sin 0.3, +-y, 0.04 cos 0.3); y = half width + contact offset + hand radius.
+    y = 0.1 + 0.005 + 0.035
+    hung = torch.tensor([[-0.04 * math.sin(0.3), y, 0.04 * math.cos(0.3)], [-0.04 * math.sin(0.3), -y, 0.04 * math.cos(0.3)]])
+    rest = cmd.local_contacts[0]
+    assert torch.allclose(rest, torch.tensor([[0.0, y, 0.04], [0.0, -y, 0.04]]), atol=1e-4)
+    assert torch.allclose(local[0], hung, atol=6e-4) and torch.allclose(local[1], hung, atol=6e-4)
+    # A roll tilts the grip axis but leaves the centre below it: the rest grip, as for a level target.
+    assert torch.allclose(next_local[0], rest, atol=6e-4) and torch.allclose(next_local[1], rest, atol=6e-4)
+    # Reorient keeps its own points, the next hold's equal to the current's.
+    assert torch.allclose(local[2], next_local[2]) and not torch.allclose(local[2], hung, atol=1e-2)
+    assert cmd.hanging_angle(torch.stack([pitch, roll]))[0].item() == pytest.approx(-0.3, abs=1e-5)
+
+
+def test_a_box_pitched_about_its_grip_axis_stays_pitched_only_in_a_hanging_grip():
+    # Plain MuJoCo on the task's model: squeezed 10 cm up with the box pitched 0.3 rad about the line
+    # through both grips, the arms' targets fixed, for 1.5 s. At the task's grip the centre of mass
+    # swings back below the grip (torsional friction 0.005 m cannot hold it); at the hanging grip it
+    # already hangs there, so the box stays at its pitch.
+    from grip_pitch import PitchedHold
+
+    hold = PitchedHold("Humanoid-Bimanual", ["cfg/recipes/g1_damped_arms.yaml"])
+    fixed, up_fixed, dim = hold(0.3, torsional=0.005, hanging=False, seconds=1.5)
+    hanging, up_hanging, _ = hold(0.3, torsional=0.005, hanging=True, seconds=1.5)
+    assert dim == 4                                                     # torsional friction acts
+    assert up_fixed > 0.05 and up_hanging > 0.05                        # held up either way
+    assert abs(fixed) < 0.05, fixed
+    assert abs(hanging - 0.3) < 0.03, hanging
+
+
+def test_a_hanging_grip_needs_two_opposite_rays_off_the_centre():
+    with pytest.raises(ConfigError, match=r"'hanging' needs both repose rays on one line off the object's centre"):
+        make_env(small_task("Humanoid-Bimanual", 1, (
+            "env.commands.object_pose.params.repose_grip=hanging",
+            "env.commands.object_pose.params.repose_contacts=[{origin: [0, 0, 0], direction: [0, 1, 0]}, "
+            "{origin: [0, 0, 0], direction: [0, -1, 0]}]")), device="cpu", verbose=False)
+    with pytest.raises(ConfigError, match=r"'hanging' needs two repose contact rays in opposite directions"):
+        make_env(small_task("Humanoid-Bimanual", 1, (
+            "env.commands.object_pose.params.repose_grip=hanging",
+            "env.commands.object_pose.params.repose_contacts=[{origin: [0, 0, 0.04], direction: [0, 1, 0]}, "
+            "{origin: [0, 0, 0.04], direction: [1, 0, 0]}]")), device="cpu", verbose=False)
+    with pytest.raises(ConfigError, match=r"repose_grip: invalid value 'hung'; valid: 'fixed', 'hanging'"):
+        make_env(small_task("Humanoid-Bimanual", 1, ("env.commands.object_pose.params.repose_grip=hung",)),
+                 device="cpu", verbose=False)

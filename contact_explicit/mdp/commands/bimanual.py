@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Literal
 
 import numpy as np
 import torch
@@ -76,6 +77,13 @@ class BimanualObjectCommand(ContactGoalBase):
         repose_contacts: list[HandContactCfg] = field(default_factory=lambda: [
             HandContactCfg(direction=[0.0, 1.0, 0.0]), HandContactCfg(direction=[0.0, -1.0, 0.0])])
         """Per hand (robot end-effector order): contact ray for repose (two opposite faces)."""
+        repose_grip: Literal["fixed", "hanging"] = "fixed"
+        """Where on their faces the repose hands hold. ``fixed``: at ``repose_contacts`` throughout.
+        ``hanging``: those points turned about the grip axis (the line through them, which the rays
+        must run along) so that at the target orientation the object's centre hangs straight below
+        that line. Two point grips cannot hold the object turned about it (only torsional friction
+        resists, and gravity swings it back: benchmarks/grip_pitch.py), so a target turned about it
+        is reached only by holding elsewhere; the next contact locations are the next target's."""
         reorient_contacts: list[HandContactCfg] = field(default_factory=lambda: [
             HandContactCfg(origin=[-0.065, 0.0, 0.0], direction=[0.0, 1.0, 0.0]),
             HandContactCfg(origin=[-0.065, 0.0, 0.0], direction=[0.0, -1.0, 0.0])])
@@ -159,6 +167,7 @@ class BimanualObjectCommand(ContactGoalBase):
             local.append(contact_locations(self.object.cfg, np.array([r.origin for r in rays]),
                                            np.array([r.direction for r in rays]), p.contact_offset + site_offset))
         self.local_contacts = torch.tensor(np.stack(local), dtype=torch.float32, device=self.device)
+        self._hanging_contacts = self._hanging_table(site_offset) if p.repose_grip == "hanging" else None
 
         try:
             self._pos_lo, self._pos_hi = range_bounds(p.pos_range, ("x", "y", "z"), self.device)
@@ -318,6 +327,58 @@ class BimanualObjectCommand(ContactGoalBase):
 
     # Contact plan --------------------------------------------------------------------------
 
+    #: Turns of the repose grip about its axis tabulated for ``repose_grip: hanging`` (1.4 degrees
+    #: apart: at a grip 4 cm off the centre, points within 0.5 mm of the exact ones).
+    HANGING_STEPS = 256
+
+    def _hanging_table(self, site_offset: np.ndarray) -> torch.Tensor:
+        """Repose contact locations for the grip turned by each of :attr:`HANGING_STEPS` angles in
+        [-pi, pi) about the grip axis through the object's centre, (steps, num_ee, 3), object frame;
+        with the grip axis (3,) and the lever's rest direction (3,), unit, perpendicular to it."""
+        p = self.params
+        origins = np.array([r.origin for r in p.repose_contacts], dtype=np.float64)
+        dirs = np.array([r.direction for r in p.repose_contacts], dtype=np.float64)
+        dirs /= np.linalg.norm(dirs, axis=1, keepdims=True)
+        axis = dirs[0]
+        if len(dirs) != 2 or abs(float(dirs[0] @ dirs[1]) + 1.0) > 1e-6:
+            raise ConfigError(f"{self.name}.params.repose_grip 'hanging' needs two repose contact rays in opposite "
+                              f"directions (the grip axis), got directions {dirs.tolist()}")
+        off_axis = origins - (origins @ axis)[:, None] * axis      # from the centre to each ray's line
+        lever = off_axis[0]
+        if not np.allclose(off_axis[0], off_axis[1], atol=1e-6) or np.linalg.norm(lever) < 1e-4:
+            raise ConfigError(f"{self.name}.params.repose_grip 'hanging' needs both repose rays on one line off the "
+                              f"object's centre (the centre hangs below it), got origins {origins.tolist()}")
+        self._grip_axis = torch.tensor(axis, dtype=torch.float32, device=self.device)
+        self._grip_lever = torch.tensor(lever / np.linalg.norm(lever), dtype=torch.float32, device=self.device)
+        table = []
+        for angle in -math.pi + 2.0 * math.pi * np.arange(self.HANGING_STEPS) / self.HANGING_STEPS:
+            # Rodrigues: origins turned by angle about the axis (directions lie along it: unchanged).
+            c, s_ = math.cos(angle), math.sin(angle)
+            turned = origins * c + np.cross(axis, origins) * s_ + (origins @ axis)[:, None] * axis * (1.0 - c)
+            table.append(contact_locations(self.object.cfg, turned, dirs, p.contact_offset + site_offset))
+        return torch.tensor(np.stack(table), dtype=torch.float32, device=self.device)
+
+    def hanging_angle(self, quat: torch.Tensor) -> torch.Tensor:
+        """Turn of the repose grip about its axis (rad, in [-pi, pi]), (num_envs,), that puts the
+        object's centre straight below the grip axis when the object has orientation ``quat``
+        (num_envs, 4): the lever from the centre to the axis pointing up, as far as the axis allows."""
+        if self._hanging_contacts is None:
+            raise RuntimeError(f"{self.name}: hanging_angle needs params.repose_grip 'hanging'")
+        up = quat_apply(quat_conjugate(quat), torch.tensor([0.0, 0.0, 1.0], device=self.device).expand(quat.shape[0], 3))
+        a, lever = self._grip_axis, self._grip_lever
+        # Up, in the plane perpendicular to the axis, measured from the lever's rest direction.
+        return torch.atan2((torch.cross(lever.expand_as(up), up, dim=-1) * a).sum(-1), (up * lever).sum(-1))
+
+    def repose_contacts_for(self, quat: torch.Tensor) -> torch.Tensor:
+        """Repose contact locations (n, num_ee, 3), object frame, for targets of orientation ``quat``
+        (n, 4): ``repose_contacts`` (fixed grip), or for a hanging grip the tabulated turn nearest
+        to :meth:`hanging_angle`."""
+        if self._hanging_contacts is None:
+            return self.local_contacts[0].expand(quat.shape[0], -1, -1)
+        steps = self.HANGING_STEPS
+        k = torch.round((self.hanging_angle(quat) + math.pi) * (steps / (2.0 * math.pi))).long().remainder(steps)
+        return self._hanging_contacts[k]
+
     def _row_indicator(self, row: torch.Tensor) -> torch.Tensor:
         """Hands wanted in contact at contact-command ``row`` (num_envs,) -> (num_envs, num_ee) bool.
 
@@ -330,10 +391,16 @@ class BimanualObjectCommand(ContactGoalBase):
         local = self.local_contacts[self.task]                    # (N, E, 3)
         # The regrasp: the points turned back by grasp_yaw about the object's z axis (vertical at rest).
         local = rotate_z(local, -self.grasp_yaw[:, None])
+        next_local = local
+        if self._hanging_contacts is not None:
+            # Repose holds where the current target, and next where the next one, hangs from the grip.
+            repose = (self.task == 0)[:, None, None]
+            next_local = torch.where(repose, self.repose_contacts_for(self.next_target_quat), local)
+            local = torch.where(repose, self.repose_contacts_for(self.target_quat), local)
         q = self.object.quat_w[:, None, :].expand(-1, local.shape[1], -1)
-        world = self.object.pos_w[:, None, :] + quat_apply(q, local)
-        self.location.copy_(world)
-        self.next_location.copy_(world)
+        pos = self.object.pos_w[:, None, :]
+        self.location.copy_(pos + quat_apply(q, local))
+        self.next_location.copy_(pos + quat_apply(q, next_local))
         self.indicator.copy_(self._row_indicator(self.row))
         self.next_indicator.copy_(self._row_indicator(self.row + 1))
 
