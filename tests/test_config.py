@@ -86,18 +86,13 @@ def test_copy_of_takes_a_part_of_another_file_as_a_mappings_base(tmp_path):
     (tmp_path / "r.yaml").write_text(
         "env: {obs: {teacher: {copy_of: 'tasks/t.yaml#env.obs.policy', noise: false, terms: {q: 3}}}}\n")
     assert load_yaml(tmp_path / "r.yaml") == {"env": {"obs": {"teacher": {"terms": {"p": 1, "q": 3}, "noise": False}}}}
-    (tmp_path / "s.yaml").write_text("g: {copy_of: 'tasks/t.yaml#x.y'}\n")
-    with pytest.raises(ConfigError, match=r"copy_of 'tasks/t.yaml#x.y' names a int, not a mapping"):
-        load_yaml(tmp_path / "s.yaml")
-    (tmp_path / "s.yaml").write_text("g: {copy_of: 'tasks/t.yaml#env.obs.polcy'}\n")
-    with pytest.raises(ConfigError, match=r"no key 'env.obs.polcy' in tasks/t.yaml \(did you mean 'policy'\?\)"):
-        load_yaml(tmp_path / "s.yaml")
-    (tmp_path / "s.yaml").write_text("g: {copy_of: 'tasks/t.yaml'}\n")
-    with pytest.raises(ConfigError, match=r"copy_of must be 'FILE#dotted.key'.*got 'tasks/t.yaml'"):
-        load_yaml(tmp_path / "s.yaml")
-    (tmp_path / "s.yaml").write_text("g: {copy_of: 'tasks/none.yaml#x'}\n")
-    with pytest.raises(ConfigError, match=r"none.yaml' does not exist"):
-        load_yaml(tmp_path / "s.yaml")
+    for ref, error in [("tasks/t.yaml#x.y", r"copy_of 'tasks/t.yaml#x.y' names a int, not a mapping"),
+                       ("tasks/t.yaml#env.obs.polcy", r"no key 'env.obs.polcy' in tasks/t.yaml \(did you mean 'policy'\?\)"),
+                       ("tasks/t.yaml", r"copy_of must be 'FILE#dotted.key'.*got 'tasks/t.yaml'"),
+                       ("tasks/none.yaml#x", r"none.yaml' does not exist")]:
+        (tmp_path / "s.yaml").write_text(f"g: {{copy_of: '{ref}'}}\n")
+        with pytest.raises(ConfigError, match=error):
+            load_yaml(tmp_path / "s.yaml")
 
 
 def test_a_yaml_file_in_the_overrides_merges_in_order(tmp_path):
