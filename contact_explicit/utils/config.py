@@ -2,9 +2,9 @@
 
 Every task's settings live in YAML under ``cfg/``. A YAML file may name a ``base:`` file
 whose contents it extends (deep merge), and any mapping in it may name a part of another file as
-its own base (``copy_of: ../tasks/humanoid_bimanual.yaml#env.observations.policy``), so a
-recipe can reuse another task's observation group without restating it. In a mapping of configs (terms, observation groups,
-objects) an entry set to ``null`` is removed; elsewhere ``null`` is the value None. Dotted CLI
+its own base (``copy_of: ../tasks/humanoid_bimanual.yaml#env.observations.policy``), so a recipe
+can reuse another task's observation group without restating it. In a mapping of configs (terms,
+observation groups, objects) an entry set to ``null`` is removed; elsewhere ``null`` is the value None. Dotted CLI
 overrides (``env.sim.dt=0.004``) and YAML files of partial settings (``cfg/recipes/*.yaml``) are
 applied to the raw mapping before validation, so a typo in an override is reported exactly like
 a typo in YAML.

@@ -333,8 +333,9 @@ class BimanualObjectCommand(ContactGoalBase):
 
     def _hanging_table(self, site_offset: np.ndarray) -> torch.Tensor:
         """Repose contact locations for the grip turned by each of :attr:`HANGING_STEPS` angles in
-        [-pi, pi) about the grip axis through the object's centre, (steps, num_ee, 3), object frame;
-        with the grip axis (3,) and the lever's rest direction (3,), unit, perpendicular to it."""
+        [-pi, pi) about the grip axis through the object's centre, (steps, num_ee, 3), object frame.
+        Also keeps the grip axis and the lever's rest direction (from the centre to the axis), unit
+        vectors (3,), for :meth:`hanging_angle`."""
         p = self.params
         origins = np.array([r.origin for r in p.repose_contacts], dtype=np.float64)
         dirs = np.array([r.direction for r in p.repose_contacts], dtype=np.float64)
