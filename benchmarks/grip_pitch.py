@@ -95,7 +95,7 @@ class PitchedHold:
         mujoco.mju_mulQuat(quat, self.rest_quat, turn)
         pos = self.obj.default_pos.numpy().astype(np.float64) + np.array([0.0, 0.0, lift])
         end_pos, end_quat, _, dim = self.hold_pose(pos, quat, torsional, squeeze, hanging, seconds)
-        end = float(twist_about(_rel(self.rest_quat, end_quat)[None], self.axis)[0])
+        end = float(twist_about(_from_rest(self.rest_quat, end_quat[None]), self.axis)[0])
         return end, float(end_pos[2] - self.obj.default_pos[2]), dim
 
     def hold_pose(self, pos: np.ndarray, quat: np.ndarray, torsional: float, squeeze: float = 0.02,
@@ -192,7 +192,7 @@ def main(argv: list[str] | None = None) -> int:
                       f"{torsional:.3f} m (contact dim {'/'.join(map(str, sorted(dims)))}): " + "; ".join(row))
 
     bank_pos, bank_quat = cmd.target_bank()
-    rel = np.array([_rel(rest_quat, q) for q in bank_quat.numpy().astype(np.float64)])
+    rel = _from_rest(rest_quat, bank_quat.numpy().astype(np.float64))
     twist = np.abs(twist_about(rel, axis))
     print(f"repose targets of the bank ({len(twist)}, full ranges): turn about the grip axis, mean |twist| "
           f"{twist.mean():.3f} rad, median {np.median(twist):.3f}, above 0.3 rad in {np.mean(twist > 0.3):.0%}")
@@ -205,14 +205,15 @@ def main(argv: list[str] | None = None) -> int:
     return 0
 
 
-def _rel(rest_quat: np.ndarray, quat: np.ndarray) -> np.ndarray:
-    """rest^-1 * quat (w first)."""
-    import mujoco
+def _from_rest(rest_quat: np.ndarray, quats: np.ndarray) -> np.ndarray:
+    """rest^-1 * q for each of ``quats`` (n, 4), w first: the turns from the rest orientation (4,)."""
+    import torch
 
-    inv, out = np.zeros(4), np.zeros(4)
-    mujoco.mju_negQuat(inv, rest_quat)
-    mujoco.mju_mulQuat(out, inv, quat)
-    return out
+    from contact_explicit.utils.math import quat_conjugate, quat_mul
+
+    q = torch.as_tensor(quats, dtype=torch.float64)
+    rest = torch.as_tensor(rest_quat, dtype=torch.float64).expand_as(q)
+    return quat_mul(quat_conjugate(rest), q).numpy()
 
 
 if __name__ == "__main__":

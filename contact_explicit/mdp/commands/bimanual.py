@@ -351,6 +351,7 @@ class BimanualObjectCommand(ContactGoalBase):
                               f"object's centre (the centre hangs below it), got origins {origins.tolist()}")
         self._grip_axis = torch.tensor(axis, dtype=torch.float32, device=self.device)
         self._grip_lever = torch.tensor(lever / np.linalg.norm(lever), dtype=torch.float32, device=self.device)
+        self._up = torch.tensor([0.0, 0.0, 1.0], device=self.device)     # made once: the step reads it
         table = []
         for angle in -math.pi + 2.0 * math.pi * np.arange(self.HANGING_STEPS) / self.HANGING_STEPS:
             # Rodrigues: origins turned by angle about the axis (directions lie along it: unchanged).
@@ -365,7 +366,7 @@ class BimanualObjectCommand(ContactGoalBase):
         (num_envs, 4): the lever from the centre to the axis pointing up, as far as the axis allows."""
         if self._hanging_contacts is None:
             raise RuntimeError(f"{self.name}: hanging_angle needs params.repose_grip 'hanging'")
-        up = quat_apply(quat_conjugate(quat), torch.tensor([0.0, 0.0, 1.0], device=self.device).expand(quat.shape[0], 3))
+        up = quat_apply(quat_conjugate(quat), self._up.expand(quat.shape[0], 3))
         a, lever = self._grip_axis, self._grip_lever
         # Up, in the plane perpendicular to the axis, measured from the lever's rest direction.
         return torch.atan2((torch.cross(lever.expand_as(up), up, dim=-1) * a).sum(-1), (up * lever).sum(-1))
@@ -396,8 +397,9 @@ class BimanualObjectCommand(ContactGoalBase):
         if self._hanging_contacts is not None:
             # Repose holds where the current target, and next where the next one, hangs from the grip.
             repose = (self.task == 0)[:, None, None]
-            next_local = torch.where(repose, self.repose_contacts_for(self.next_target_quat), local)
-            local = torch.where(repose, self.repose_contacts_for(self.target_quat), local)
+            now, then = self.repose_contacts_for(torch.cat([self.target_quat, self.next_target_quat])).chunk(2)
+            next_local = torch.where(repose, then, local)
+            local = torch.where(repose, now, local)
         q = self.object.quat_w[:, None, :].expand(-1, local.shape[1], -1)
         pos = self.object.pos_w[:, None, :]
         self.location.copy_(pos + quat_apply(q, local))
