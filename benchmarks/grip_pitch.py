@@ -94,16 +94,15 @@ class PitchedHold:
         mujoco.mju_axisAngle2Quat(turn, self.axis, pitch)
         mujoco.mju_mulQuat(quat, self.rest_quat, turn)
         pos = self.obj.default_pos.numpy().astype(np.float64) + np.array([0.0, 0.0, lift])
-        end_pos, end_quat, _, dim = self.hold_pose(pos, quat, torsional, squeeze, hanging, seconds)
+        end_pos, end_quat, dim = self.hold_pose(pos, quat, torsional, squeeze, hanging, seconds)
         end = float(twist_about(_from_rest(self.rest_quat, end_quat[None]), self.axis)[0])
         return end, float(end_pos[2] - self.obj.default_pos[2]), dim
 
     def hold_pose(self, pos: np.ndarray, quat: np.ndarray, torsional: float, squeeze: float = 0.02,
-                  hanging: bool = False, seconds: float = 2.0) -> tuple[np.ndarray, np.ndarray, float, int]:
+                  hanging: bool = False, seconds: float = 2.0) -> tuple[np.ndarray, np.ndarray, int]:
         """Put the object at ``pos`` (3,), ``quat`` (4,) (world frame), squeeze it by the fixed or the
         hanging grip for that orientation, leave it ``seconds`` with the arms' targets fixed: its end
-        position (3,) and orientation (4,), the IK's worse hand distance from its point (m) and the
-        hand-object contacts' dim (0: none)."""
+        position (3,) and orientation (4,) and the hand-object contacts' dim (0: none)."""
         import mujoco
         import torch
 
@@ -119,14 +118,11 @@ class PitchedHold:
         data = mujoco.MjData(m)
         data.qpos[:] = self.start_qpos
         q = self.obj_qadr
-        ik_error = 0.0
 
         def arm_pose(inset: float) -> np.ndarray:
-            nonlocal ik_error
             data.qpos[q:q + 3], data.qpos[q + 3:q + 7] = pos, quat
             for e, (site, joints) in enumerate(zip(env.robot.ee_site_ids, self.chains)):
-                err = site_ik(m, data, site, joints, pos + rot @ (local[e] - inset * self.normals[e]))
-                ik_error = max(ik_error, err) if inset == 0.0 else ik_error
+                site_ik(m, data, site, joints, pos + rot @ (local[e] - inset * self.normals[e]))
             return data.qpos[m.jnt_qposadr[self.driven]].copy()
 
         grasp = arm_pose(0.0)
@@ -145,7 +141,7 @@ class PitchedHold:
             for c in data.contact[:data.ncon]:
                 if {c.geom1, c.geom2} & self.hand_geoms and self.geom in (c.geom1, c.geom2):
                     dim = max(dim, int(c.dim))
-        return data.qpos[q:q + 3].copy(), data.qpos[q + 3:q + 7].copy(), ik_error, dim
+        return data.qpos[q:q + 3].copy(), data.qpos[q + 3:q + 7].copy(), dim
 
 
 def main(argv: list[str] | None = None) -> int:
