@@ -3,8 +3,8 @@
 # the device tool's return folder, which takes at most 8 files: per task one full checkpoint and
 # its slim copy (networks only, to carry to a fresh machine, see docs/experiments.md), plus one
 # logs.tar.gz. The processes share the GPU by time slicing: that fills the gaps a small job leaves,
-# but two 4096-env Humanoid-Bimanual jobs together made no more env steps than one alone
-# (docs/benchmarks.md), so run one job where a single lineage matters.
+# but how much depends on the card: two 4096-env Humanoid-Bimanual jobs together made no more env
+# steps than one alone on an H100, 1.5 times as many on an H200 (docs/benchmarks.md).
 #
 #   bash benchmarks/gpu_jobs.sh SECONDS "TASK NUM_ENVS [key=value ...]" ["TASK NUM_ENVS ..." ...]
 #
