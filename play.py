@@ -176,7 +176,7 @@ def training_config_note(infos: dict, task: Any, robot: Any, most: int = 12) -> 
     training config (the user's overrides, or the task or robot changed since the checkpoint was
     trained), so that a policy played under other settings than it learnt under says so; none
     when they agree."""
-    from contact_explicit.robots.robot_cfg import robot_record
+    from contact_explicit.robots.robot_cfg import record_changes
     from contact_explicit.utils.config import MISSING, config_changes, to_dict
 
     changes = []
@@ -187,7 +187,7 @@ def training_config_note(infos: dict, task: Any, robot: Any, most: int = 12) -> 
         changes += [c for c in config_changes(trained["env"], to_dict(task.env), "env.")
                     if not c[0].startswith(PLAY_SETTINGS) and not (c[1] == MISSING and c[2] is None)]
     if infos.get("robot_cfg"):  # older checkpoints have no robot record
-        changes += config_changes(infos["robot_cfg"], robot_record(robot), "robot.")
+        changes += record_changes(infos["robot_cfg"], robot)
     if not changes:
         return []
     # Reward terms change the figures play reports, not what a policy does: listed after the rest,

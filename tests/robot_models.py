@@ -1,5 +1,5 @@
 """Plain-MuJoCo models of the project's robots for the robot tests: the MJCF on a floor plane,
-with the robot YAML's PD gains written in by the framework's own scene code."""
+with the robot YAML's PD gains written in by the framework's own code."""
 
 from __future__ import annotations
 
@@ -8,15 +8,14 @@ import re
 import mujoco
 import numpy as np
 
-from contact_explicit.robots.robot_cfg import INTEGRATORS
-from contact_explicit.sim.scene import _apply_actuator_gains
+from contact_explicit.robots.robot_cfg import INTEGRATORS, apply_actuator_gains
 
 
 def plain_model(cfg, dt: float, gains: bool = True) -> mujoco.MjModel:
     """The robot of ``cfg`` (a RobotCfg) standing on a plane, compiled by plain MuJoCo."""
     spec = mujoco.MjSpec.from_file(str(cfg.mjcf_path))
     if gains:
-        _apply_actuator_gains(spec, cfg)
+        apply_actuator_gains(spec, cfg)
     spec.worldbody.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0.0, 0.0, 0.05],
                             contype=1, conaffinity=1)
     model = spec.compile()

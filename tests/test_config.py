@@ -95,6 +95,18 @@ def test_copy_of_takes_a_part_of_another_file_as_a_mappings_base(tmp_path):
             load_yaml(tmp_path / "s.yaml")
 
 
+def test_copy_of_as_a_list_item_splices_another_files_list(tmp_path):
+    (tmp_path / "a.yaml").write_text("groups: [{j: hip, kp: 1}, {j: knee, kp: 2}]\nmap: {j: arm}\n")
+    (tmp_path / "b.yaml").write_text(
+        "base: a.yaml\ngroups: [{j: elbow, kp: 3}, {copy_of: 'a.yaml#groups'}, {copy_of: 'a.yaml#map', kp: 4}]\n")
+    assert load_yaml(tmp_path / "b.yaml")["groups"] == [
+        {"j": "elbow", "kp": 3}, {"j": "hip", "kp": 1}, {"j": "knee", "kp": 2}, {"j": "arm", "kp": 4}]
+    # A list has no keys to update: a mapping that copies one is refused.
+    (tmp_path / "c.yaml").write_text("g: {copy_of: 'a.yaml#groups', kp: 4}\n")
+    with pytest.raises(ConfigError, match=r"copy_of 'a.yaml#groups' names a list, which only a list item"):
+        load_yaml(tmp_path / "c.yaml")
+
+
 def test_a_yaml_file_in_the_overrides_merges_in_order(tmp_path):
     (tmp_path / "base.yaml").write_text("a: {c: 3}\n")
     (tmp_path / "recipe.yaml").write_text("base: base.yaml\na: {b: 2, d: {e: 4}}\n")

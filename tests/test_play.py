@@ -82,7 +82,7 @@ def test_play_names_robot_changes_since_training(checkpoint, tmp_path, capsys):
     out = capsys.readouterr().out
     assert "env.scene.robot: trained 'go2'" in out
     assert "robot.init_pos: trained [0.0, 0.0, 0.35], now [0.0, 0.0, 0.4]" in out
-    assert "robot.actuators: trained" in out and "'kp': 31.0" in out
+    assert "robot.joint_gains.kp (FL_hip_joint, FL_thigh_joint and 10 more): trained 30.0, now 31.0" in out
     assert "robot.mjcf_sha256" not in out  # the same MJCF file, named by another path
 
 

@@ -202,6 +202,29 @@ def test_damped_arms_are_critically_damped_on_their_own_inertia():
         (base.init_pos, base.default_joint_pos, base.end_effectors, base.integrator)
 
 
+def test_a_checkpoints_robot_record_compares_gains_joint_by_joint():
+    """g1_arms_damped splices g1_arms' leg groups in where checkpoints trained on it recorded them
+    restated: the same gains on every joint, so no change; a gain changed names its joints."""
+    from contact_explicit.robots.robot_cfg import ActuatorGroupCfg, joint_gains, record_changes, robot_record
+    from contact_explicit.utils.config import to_dict
+
+    base, damped = load_robot_cfg("g1_arms"), load_robot_cfg("g1_arms_damped")
+    # g1_arms' leg and waist groups, then g1_arms_damped's arm groups: as the YAML once listed them.
+    restated = [*base.actuators[:5], *damped.actuators[:5]]
+    assert [g.joints for g in restated] != [g.joints for g in damped.actuators]
+    assert joint_gains(damped, restated) == joint_gains(damped)
+    old = {**robot_record(damped), "actuators": [to_dict(g) for g in restated]}
+    del old["joint_gains"]  # a record from before joint gains were recorded
+    assert record_changes(old, damped) == []
+    assert record_changes(robot_record(damped), damped) == []
+    changed = [ActuatorGroupCfg(joints="left_elbow_joint", kp=14.212, kd=0.9, armature=0.0036), *damped.actuators]
+    old = {**robot_record(damped), "joint_gains": joint_gains(damped, changed)}
+    assert record_changes(old, damped) == [("robot.joint_gains.kd (left_elbow_joint)", 0.9, 1.5)]
+    names = record_changes(robot_record(damped), base)
+    assert ("robot.joint_gains.kd (left_shoulder_yaw_joint, right_shoulder_yaw_joint)", 1.2, 0.4524) in names
+    assert ("robot.name", "g1_arms_damped", "g1_arms") in names
+
+
 def _stand(cfg, seconds: float = 3.0):
     m = _compile(cfg)
     data = mujoco.MjData(m)

@@ -8,23 +8,8 @@
 base: g1_arms.yaml
 name: g1_arms_damped
 actuators:
-  # legs and waist: as g1_arms
-  - joints: ".*_hip_(pitch|roll|yaw)_joint"
-    kp: 600.0
-    kd: 120.0
-  - joints: ".*_knee_joint"
-    kp: 800.0
-    kd: 160.0
-  - joints: ".*_ankle_pitch_joint"
-    kp: 800.0
-    kd: 40.0
-  - joints: ".*_ankle_roll_joint"
-    kp: 300.0
-    kd: 40.0
-  - joints: "waist_.*_joint"
-    kp: 600.0
-    kd: 120.0
-  # arms: kp = armature * omega^2 as g1_arms, kd = 2 sqrt(kp M_ii)
+  # arms: kp = armature * omega^2 as g1_arms, kd = 2 sqrt(kp M_ii). Listed before g1_arms' groups,
+  # so that they, not g1_arms' arm groups, take the arm joints (the first matching group wins).
   - joints: ".*_shoulder_(pitch|roll)_joint"
     kp: 14.212
     kd: 2.9
@@ -45,3 +30,5 @@ actuators:
     kp: 16.581
     kd: 0.5278
     armature: 0.0042
+  # legs and waist: g1_arms' groups (its arm groups, shadowed by the ones above, match no joint)
+  - copy_of: g1_arms.yaml#actuators

@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 import mujoco
 import torch
 
-from contact_explicit.robots.robot_cfg import INTEGRATORS, RobotCfg, load_robot_cfg
+from contact_explicit.robots.robot_cfg import INTEGRATORS, RobotCfg, apply_actuator_gains, load_robot_cfg
 from contact_explicit.sim.objects import OBJECT_SUPPORT_SENSOR, ObjectCfg, TableCfg, add_object, add_table
 from contact_explicit.utils.config import ConfigError
 
@@ -152,23 +152,6 @@ def _add_contact_sensor(spec: mujoco.MjSpec, name: str, objtype, objname: str, f
     )
 
 
-def _apply_actuator_gains(spec: mujoco.MjSpec, robot: RobotCfg) -> None:
-    """Write the robot config's PD gains into the MJCF's position actuators."""
-    for act in spec.actuators:
-        joint = act.target
-        group = next((g for g in robot.actuators if re.fullmatch(g.joints, joint)), None)
-        if group is None:
-            raise ConfigError(f"robot '{robot.name}': actuated joint '{joint}' matches no actuator group; "
-                              f"groups: {', '.join(g.joints for g in robot.actuators) or '(none)'}")
-        act.gainprm[0] = group.kp
-        act.biasprm[0], act.biasprm[1], act.biasprm[2] = 0.0, -group.kp, -group.kd
-        if group.effort_limit is not None:
-            act.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
-            act.forcerange = [-group.effort_limit, group.effort_limit]
-        if group.armature is not None:
-            spec.joint(joint).armature = group.armature
-
-
 def _fix_base(spec: mujoco.MjSpec, robot: RobotCfg) -> None:
     """Weld the base to the world at the spawn pose: drop its free joint."""
     base = spec.body(robot.base_body)
@@ -189,7 +172,7 @@ def build_scene(cfg: SceneCfg) -> Scene:
     except Exception as err:  # MuJoCo raises ValueError with the parser's message
         raise ConfigError(f"robot '{robot.name}': MJCF '{robot.mjcf_path}' failed to load: {err}") from None
 
-    _apply_actuator_gains(spec, robot)
+    apply_actuator_gains(spec, robot)
     spec.option.integrator = INTEGRATORS[robot.integrator]
 
     if cfg.terrain.type != "plane":

@@ -3,7 +3,8 @@
 Every task's settings live in YAML under ``cfg/``. A YAML file may name a ``base:`` file
 whose contents it extends (deep merge), and any mapping in it may name a part of another file as
 its own base (``copy_of: ../tasks/humanoid_bimanual.yaml#env.observations.policy``), so a recipe
-can reuse another task's observation group without restating it. In a mapping of configs (terms,
+can reuse another task's observation group without restating it; a list item ``{copy_of: ...}``
+naming a list splices its items in (``copy_of: g1_arms.yaml#actuators``). In a mapping of configs (terms,
 observation groups, objects) an entry set to ``null`` is removed; elsewhere ``null`` is the value None. Dotted CLI
 overrides (``env.sim.dt=0.004``) and YAML files of partial settings (``cfg/recipes/*.yaml``) are
 applied to the raw mapping before validation, so a typo in an override is reported exactly like
@@ -75,15 +76,35 @@ COPY_KEY = "copy_of"
 
 def _resolve_copies(node: Any, path: Path) -> Any:
     """``node`` with every mapping that holds :data:`COPY_KEY` replaced by the named part of the
-    named file (its path relative to ``path``'s folder) updated by the mapping's other keys."""
+    named file (its path relative to ``path``'s folder) updated by the mapping's other keys. In a
+    list, an item that is only ``{copy_of: FILE#key}`` naming a list is replaced by that list's
+    items, so a list can extend another file's (a robot's actuator groups, e.g.)."""
     if isinstance(node, list):
-        return [_resolve_copies(v, path) for v in node]
+        out = []
+        for item in node:
+            if isinstance(item, dict) and list(item) == [COPY_KEY]:
+                part = _copied_part(item[COPY_KEY], path)
+                if isinstance(part, list):
+                    out += part
+                    continue
+            out.append(_resolve_copies(item, path))
+        return out
     if not isinstance(node, dict):
         return node
     node = {k: _resolve_copies(v, path) for k, v in node.items()}
     ref = node.pop(COPY_KEY, None)
     if ref is None:
         return node
+    part = _copied_part(ref, path)
+    if not isinstance(part, dict):
+        what = "a list, which only a list item holding nothing but copy_of can take" if isinstance(part, list) \
+            else f"a {type(part).__name__}, not a mapping"
+        raise ConfigError(f"{path}: {COPY_KEY} '{ref}' names {what}")
+    return deep_merge(part, node)
+
+
+def _copied_part(ref: Any, path: Path) -> Any:
+    """The part of another YAML file that a :data:`COPY_KEY` reference ``FILE#dotted.key`` names."""
     if not isinstance(ref, str) or "#" not in ref:
         raise ConfigError(f"{path}: {COPY_KEY} must be 'FILE#dotted.key' (e.g. "
                           f"'../tasks/humanoid_bimanual.yaml#env.observations.policy'), got {ref!r}")
@@ -95,9 +116,7 @@ def _resolve_copies(node: Any, path: Path) -> Any:
             raise ConfigError(f"{path}: {COPY_KEY} '{ref}': no key '{where}' in {file}"
                               + _suggest(name, part.keys() if isinstance(part, dict) else []))
         part = part[name]
-    if not isinstance(part, dict):
-        raise ConfigError(f"{path}: {COPY_KEY} '{ref}' names a {type(part).__name__}, not a mapping")
-    return deep_merge(part, node)
+    return part
 
 
 def apply_overrides(data: dict, overrides: typing.Sequence[str]) -> dict:
