@@ -4,6 +4,7 @@
     python play.py --task Quadruped-Velocity --checkpoint logs/.../model_1499.pt --steps 2000
     python play.py --task Quadruped-Velocity --video out.mp4 --video_steps 500
     python play.py --task Quadruped-Velocity --export exported/      # policy.pt + policy.onnx, verified
+    python play.py --task Humanoid-Bimanual --checkpoint ckpt.pt --as_trained   # the settings it was trained under
     python play.py --task Quadruped-Velocity --random --num_envs 4   # untrained policy (smoke test)
     python play.py --task list
 
@@ -38,6 +39,10 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument("--from_task", default=None, metavar="TASK",
                    help="the task the checkpoint was trained for, to play it on --task when both have the same "
                         "observation and action sizes (e.g. a Humanoid-Bimanual policy on Humanoid-Bimanual-Reorient)")
+    p.add_argument("--as_trained", action="store_true",
+                   help="play under the env settings the checkpoint was trained with (its recipes and overrides, "
+                        "training's start states and observation noise included; curricula stay off), with the "
+                        "trailing overrides applied on top")
     p.add_argument("--num_envs", type=int, default=16, help="parallel environments (default 16)")
     p.add_argument("--steps", type=int, default=1000, help="environment steps to evaluate (default 1000)")
     p.add_argument("--warmup_steps", type=int, default=50,
@@ -64,6 +69,7 @@ def main(argv: list[str] | None = None) -> int:
 
         ensure_headless_gl()
     from contact_explicit.tasks import list_tasks, load_task
+    from contact_explicit.tasks.registry import load_task_dict
     from contact_explicit.utils.config import ConfigError
 
     if args.task == "list":
@@ -79,8 +85,12 @@ def main(argv: list[str] | None = None) -> int:
         overrides = [*args.overrides, f"env.num_envs={args.num_envs}"]
         if args.seed is not None:
             overrides.append(f"seed={args.seed}")
-        task = load_task(args.task, overrides)
-        checkpoint = resolve_checkpoint(args, task.name)
+        if args.as_trained and args.random:
+            raise ConfigError("--as_trained needs a checkpoint to take the settings from; it cannot go with --random")
+        # The task's name, not args.task, which may be a path to a task file.
+        checkpoint = resolve_checkpoint(args, load_task_dict(args.task).get("name") or args.task)
+        trained_env = trained_env_config(checkpoint) if args.as_trained else None
+        task = load_task(args.task, overrides, env=trained_env)
         return play(task, args, checkpoint)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
@@ -103,6 +113,19 @@ def resolve_checkpoint(args: argparse.Namespace, task_name: str) -> Path | None:
         return committed
     raise ConfigError(f"no --checkpoint given and there is no committed checkpoint '{committed}'; "
                       "pass --checkpoint PATH (or --random for an untrained policy)")
+
+
+def trained_env_config(checkpoint: Path) -> dict:
+    """The env section of the task config that ``checkpoint`` was trained with (train.py saves it
+    in the checkpoint's infos), for --as_trained."""
+    from contact_explicit.rl.runner import read_checkpoint_file
+    from contact_explicit.utils.config import ConfigError
+
+    trained = (read_checkpoint_file(checkpoint).get("infos") or {}).get("task_cfg") or {}
+    if "env" not in trained:
+        raise ConfigError(f"checkpoint '{checkpoint}' holds no training config (it predates configs saved with "
+                          "checkpoints); play it without --as_trained, passing its recipes and overrides")
+    return trained["env"]
 
 
 def play(task: Any, args: argparse.Namespace, checkpoint: Path | None) -> int:

@@ -86,6 +86,34 @@ def test_play_names_robot_changes_since_training(checkpoint, tmp_path, capsys):
     assert "robot.mjcf_sha256" not in out  # the same MJCF file, named by another path
 
 
+def test_play_as_trained_takes_the_env_settings_from_the_checkpoint(checkpoint, tmp_path, capsys):
+    import torch
+
+    # A checkpoint trained under a setting the task file does not have (as a recipe would leave it).
+    data = torch.load(checkpoint, weights_only=False)
+    data["infos"]["task_cfg"]["env"]["rewards"]["track_lin_vel_xy"]["weight"] = 2.5
+    data["infos"]["task_cfg"]["env"]["observations"]["policy"]["enable_corruption"] = False
+    edited = tmp_path / "edited.pt"
+    torch.save(data, edited)
+    run = ["--task", "Quadruped-Velocity", "--checkpoint", str(edited), "--num_envs", "2", "--steps", "2",
+           "--device", "cpu"]
+    assert play.main(run) == 0
+    assert "2 setting(s) differ" in capsys.readouterr().out
+    assert play.main([*run, "--as_trained"]) == 0
+    assert "differ from the checkpoint's training config" not in capsys.readouterr().out
+    # Overrides still apply on top of the trained settings, and the note names only them.
+    assert play.main([*run, "--as_trained", "env.observations.policy.enable_corruption=true"]) == 0
+    out = capsys.readouterr().out
+    assert "1 setting(s) differ" in out and "enable_corruption: trained False, now True" in out
+
+    assert play.main(["--task", "Quadruped-Velocity", "--random", "--as_trained", "--device", "cpu"]) == 2
+    assert "--as_trained needs a checkpoint" in capsys.readouterr().err
+    del data["infos"]["task_cfg"]
+    torch.save(data, edited)
+    assert play.main([*run, "--as_trained"]) == 2
+    assert "holds no training config" in capsys.readouterr().err
+
+
 @pytest.mark.skipif(find_library("EGL") is None, reason="EGL libraries missing (apt-get install libegl1 libgl1-mesa-dri)")
 def test_play_records_video(checkpoint, tmp_path):
     # As the README runs it: no MUJOCO_GL and no display; play.py selects EGL before mujoco loads.

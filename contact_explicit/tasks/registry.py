@@ -6,6 +6,7 @@ from :mod:`contact_explicit.mdp` or the user's own ``package.module:function``.
 
 from __future__ import annotations
 
+import copy
 from pathlib import Path
 
 import yaml
@@ -48,13 +49,17 @@ def task_path(name: str) -> Path:
     return tasks[name]
 
 
-def load_task_dict(name: str, overrides: list[str] | tuple[str, ...] = ()) -> dict:
-    """The raw merged mapping of a task with overrides applied (not validated)."""
+def load_task_dict(name: str, overrides: list[str] | tuple[str, ...] = (), env: dict | None = None) -> dict:
+    """The raw merged mapping of a task with overrides applied (not validated); ``env``, when
+    given, replaces the task's whole ``env`` section before the overrides apply."""
     data = load_yaml(task_path(name))
+    if env is not None:
+        data["env"] = copy.deepcopy(env)
     return apply_overrides(data, list(overrides))
 
 
-def load_task(name: str, overrides: list[str] | tuple[str, ...] = ()) -> TaskCfg:
-    """Validated :class:`TaskCfg` of a task, with ``key.path=value`` overrides applied."""
-    data = load_task_dict(name, overrides)
+def load_task(name: str, overrides: list[str] | tuple[str, ...] = (), env: dict | None = None) -> TaskCfg:
+    """Validated :class:`TaskCfg` of a task, with ``key.path=value`` overrides applied; ``env``
+    (e.g. the env config a checkpoint was trained with) replaces the task's env section first."""
+    data = load_task_dict(name, overrides, env=env)
     return from_dict(TaskCfg, data, where="task")
