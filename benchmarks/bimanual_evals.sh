@@ -1,7 +1,8 @@
 #!/bin/bash
 # The paper's bimanual evaluation for one or more policies: in-distribution (training ranges),
 # out-of-distribution poses (the paper's evaluation ranges), reorientation with a 0.15 rad goal
-# threshold, and unseen cylinder and sphere objects on the evaluation ranges; all at once through
+# threshold, and unseen cylinder and sphere objects on the evaluation ranges and in the
+# reorientation (a policy tuned on the box can lose the other shapes unseen); all at once through
 # gpu_evals.sh (1024 envs x 1050 steps: one 20 s episode per env, over 1000 episodes each).
 #
 #   bash benchmarks/bimanual_evals.sh TASK[.LABEL]=CHECKPOINT [TASK[.LABEL]=CHECKPOINT ...]
@@ -25,6 +26,8 @@ for PAIR in "$@"; do
           "${NAME}_ood $TASK $CKPT $OOD"
           "${NAME}_reorient015 $TASK $CKPT $P.tasks=[reorient] $P.rot_threshold=0.15"
           "${NAME}_cylinder_ood $TASK $CKPT $OOD $O.shape=cylinder $O.size=[0.1,0.23]"
-          "${NAME}_sphere_ood $TASK $CKPT $OOD $O.shape=sphere $O.size=[0.1] env.terminations.object_tipped=null")
+          "${NAME}_sphere_ood $TASK $CKPT $OOD $O.shape=sphere $O.size=[0.1] env.terminations.object_tipped=null"
+          "${NAME}_cylinder_reorient015 $TASK $CKPT $P.tasks=[reorient] $P.rot_threshold=0.15 $O.shape=cylinder $O.size=[0.1,0.23]"
+          "${NAME}_sphere_reorient015 $TASK $CKPT $P.tasks=[reorient] $P.rot_threshold=0.15 $O.shape=sphere $O.size=[0.1] env.terminations.object_tipped=null")
 done
 PARALLEL=${PARALLEL:-${#SPECS[@]}} bash "$(dirname "$0")/gpu_evals.sh" "${STEPS:-1050}" "${SPECS[@]}"
