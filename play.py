@@ -116,16 +116,11 @@ def resolve_checkpoint(args: argparse.Namespace, task_name: str) -> Path | None:
 
 
 def trained_env_config(checkpoint: Path) -> dict:
-    """The env section of the task config that ``checkpoint`` was trained with (train.py saves it
-    in the checkpoint's infos), for --as_trained."""
+    """The env section of the task config that ``checkpoint`` was trained with, for --as_trained."""
     from contact_explicit.rl.runner import read_checkpoint_file
-    from contact_explicit.utils.config import ConfigError
+    from contact_explicit.rl.trained_config import trained_env_config as recorded_env
 
-    trained = (read_checkpoint_file(checkpoint).get("infos") or {}).get("task_cfg") or {}
-    if "env" not in trained:
-        raise ConfigError(f"checkpoint '{checkpoint}' holds no training config (it predates configs saved with "
-                          "checkpoints); play it without --as_trained, passing its recipes and overrides")
-    return trained["env"]
+    return recorded_env(read_checkpoint_file(checkpoint).get("infos") or {}, checkpoint)
 
 
 def play(task: Any, args: argparse.Namespace, checkpoint: Path | None) -> int:
@@ -199,18 +194,9 @@ def training_config_note(infos: dict, task: Any, robot: Any, most: int = 12) -> 
     training config (the user's overrides, or the task or robot changed since the checkpoint was
     trained), so that a policy played under other settings than it learnt under says so; none
     when they agree."""
-    from contact_explicit.robots.robot_cfg import record_changes
-    from contact_explicit.utils.config import MISSING, config_changes, to_dict
+    from contact_explicit.rl.trained_config import config_differences, format_change
 
-    changes = []
-    trained = infos.get("task_cfg")
-    if trained and "env" in trained:  # checkpoints from before configs were saved with them have none
-        # A key added since the checkpoint, left at None, keeps the behaviour it was trained with
-        # (None defaults mean "as before": the robot's integrator, the scene's sizes...).
-        changes += [c for c in config_changes(trained["env"], to_dict(task.env), "env.")
-                    if not c[0].startswith(PLAY_SETTINGS) and not (c[1] == MISSING and c[2] is None)]
-    if infos.get("robot_cfg"):  # older checkpoints have no robot record
-        changes += record_changes(infos["robot_cfg"], robot)
+    changes = config_differences(infos, task, robot, skip=PLAY_SETTINGS)
     if not changes:
         return []
     # Reward terms change the figures play reports, not what a policy does: listed after the rest,
@@ -218,11 +204,11 @@ def training_config_note(infos: dict, task: Any, robot: Any, most: int = 12) -> 
     rewards = [c for c in changes if c[0].startswith(REWARD_SETTINGS)]
     acting = [c for c in changes if not c[0].startswith(REWARD_SETTINGS)]
     lines = [f"[{task.name}] note: {len(changes)} setting(s) differ from the checkpoint's training config:"]
-    lines += [f"    {key}: trained {old!r}, now {new!r}" for key, old, new in acting[:most]]
+    lines += [format_change(*c) for c in acting[:most]]
     room = max(most - len(acting), 0)
     if rewards and room:
         lines.append("  rewards only (they change the rewards reported, not the actions):")
-        lines += [f"    {key}: trained {old!r}, now {new!r}" for key, old, new in rewards[:room]]
+        lines += [format_change(*c) for c in rewards[:room]]
     if len(changes) > most:
         lines.append(f"    ... and {len(changes) - most} more")
     return lines

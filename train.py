@@ -116,6 +116,8 @@ def train(task, args) -> int:
         runner.load(str(resume_from))
         runner.current_learning_iteration += 1
         print(f"resumed from {resume_from} at iteration {runner.current_learning_iteration}")
+        for line in resume_config_note(runner.loaded_infos, task, env.robot.cfg):
+            print(line)
         if runner.loaded_infos.get("slim"):
             # A distillation keeps its own rate: the recorded one is the PPO run's.
             recorded = runner.loaded_infos.get("learning_rate") == runner.alg.learning_rate
@@ -158,6 +160,28 @@ def train(task, args) -> int:
     if overflow:
         print(f"warning: {overflow}", file=sys.stderr)
     return 0
+
+
+#: Env settings a resumed run sets itself (``--num_envs``; the log window, tied to the rollout length).
+RESUME_SETTINGS = ("env.num_envs", "env.log_interval")
+
+
+def resume_config_note(infos: dict, task, robot, most: int = 12) -> list[str]:
+    """Lines naming the env and robot settings in which a resumed run differs from its
+    checkpoint's training config (a recipe or override not passed again, or the task or robot
+    changed since), so that a run does not go on under other settings unannounced; none when
+    they agree."""
+    from contact_explicit.rl.trained_config import config_differences, format_change
+
+    changes = config_differences(infos, task, robot, skip=RESUME_SETTINGS)
+    if not changes:
+        return []
+    lines = [f"[{task.name}] note: resuming under {len(changes)} setting(s) that differ from the checkpoint's "
+             "training config (pass the run's recipes and overrides again to go on as before):"]
+    lines += [format_change(*c) for c in changes[:most]]
+    if len(changes) > most:
+        lines.append(f"    ... and {len(changes) - most} more")
+    return lines
 
 
 @contextlib.contextmanager

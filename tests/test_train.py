@@ -44,9 +44,19 @@ def test_resume_continues_iterations_and_entropy_schedule(trained_run, capsys):
                        "--resume", *SMALL]) == 0
     out = capsys.readouterr().out
     assert "resumed from" in out and "model_1.pt" in out
+    assert "differ from the checkpoint's training config" not in out  # same settings, other --max_iterations
     newest = sorted((root / "Quadruped-Velocity").iterdir())[-1]
     ckpt = torch.load(newest / "model_3.pt", weights_only=False)
     assert ckpt["iter"] == 3 and ckpt["num_updates"] == 4
+
+
+def test_resume_under_other_settings_names_them(trained_run, tmp_path, capsys):
+    root, run = trained_run
+    assert train.main(["--task", "Quadruped-Velocity", "--max_iterations", "3", "--log_root", str(tmp_path),
+                       "--checkpoint", str(run / "model_1.pt"), *SMALL, "env.rewards.track_lin_vel_xy.weight=2.5"]) == 0
+    out = capsys.readouterr().out
+    assert "resuming under 1 setting(s) that differ from the checkpoint's training config" in out
+    assert "env.rewards.track_lin_vel_xy.weight: trained 1.5, now 2.5" in out
 
 
 def test_entropy_coefficient_decays_linearly():
