@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import contextlib
 import copy
+import functools
 import io
 import os
 import statistics
@@ -160,6 +161,13 @@ class Runner(OnPolicyRunner):
 
     # Checkpoints ---------------------------------------------------------------------------
 
+    @functools.cached_property
+    def robot_cfg_record(self) -> dict:
+        """The robot as this run's checkpoints record it (:func:`robot_record`): the task config
+        names its robot, whose YAML and MJCF may change after training. Built once, at the first
+        save, since it compiles the MJCF."""
+        return robot_record(self.env.robot.cfg)
+
     def save(self, path: str, infos: dict | None = None) -> None:
         # The groups the saved networks read: a distillation's teacher reads more (its route).
         read = {g for key in ("actor", "critic") for g in self.cfg["obs_groups"].get(key, [])}
@@ -172,8 +180,7 @@ class Runner(OnPolicyRunner):
                 infos["learning_rate"] = self.loaded_infos["learning_rate"]
         if self.task_dict is not None:
             infos["task_cfg"] = self.task_dict
-        # The task config names its robot; the robot's own YAML and MJCF may change after training.
-        infos["robot_cfg"] = robot_record(self.env.robot.cfg)
+        infos["robot_cfg"] = self.robot_cfg_record
         tmp = f"{path}.tmp{os.getpid()}"
         super().save(tmp, infos)
         os.replace(tmp, path)  # a crash mid-write never leaves a truncated checkpoint behind

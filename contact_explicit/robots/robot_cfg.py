@@ -161,7 +161,6 @@ def robot_record(cfg: RobotCfg) -> dict:
     return {**to_dict(cfg), "joint_gains": joint_gains(cfg), "mjcf_sha256": digest}
 
 
-
 def record_changes(trained: dict, robot: RobotCfg) -> list[tuple[str, Any, Any]]:
     """``(key, trained value, value now)`` for each way ``robot`` differs from a checkpoint's
     :func:`robot_record`. Gains are compared joint by joint, one entry per gain and pair of values
