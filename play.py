@@ -118,9 +118,9 @@ def resolve_checkpoint(args: argparse.Namespace, task_name: str) -> Path | None:
 def trained_env_config(checkpoint: Path) -> dict:
     """The env section of the task config that ``checkpoint`` was trained with, for --as_trained."""
     from contact_explicit.rl.runner import read_checkpoint_file
-    from contact_explicit.rl.trained_config import trained_env_config as recorded_env
+    from contact_explicit.rl.trained_config import trained_config
 
-    return recorded_env(read_checkpoint_file(checkpoint).get("infos") or {}, checkpoint)
+    return trained_config(read_checkpoint_file(checkpoint).get("infos") or {}, checkpoint)
 
 
 def play(task: Any, args: argparse.Namespace, checkpoint: Path | None) -> int:

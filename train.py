@@ -4,6 +4,7 @@
     python train.py --task Quadruped-Velocity --num_envs 8192 --max_iterations 500 env.sim.dt=0.004
     python train.py --task Quadruped-Velocity --resume               # latest run of the task
     python train.py --task Quadruped-Velocity --checkpoint logs/.../model_400.pt
+    python train.py --task Humanoid-Bimanual --checkpoint ckpt.pt --as_trained   # under the settings it was trained with
     python train.py --task Humanoid-Bimanual --init_from checkpoints/Humanoid-Bimanual-Reorient.pt
     python train.py --task list
 
@@ -41,6 +42,9 @@ def parse_args(argv=None):
     p.add_argument("--init_from", default=None, metavar="CHECKPOINT",
                    help="start a new run from this checkpoint's networks (any task with the same observation and "
                         "action sizes); optimizer, iteration and curricula start afresh")
+    p.add_argument("--as_trained", action="store_true",
+                   help="take the env and agent settings from the checkpoint the run starts from (--checkpoint, "
+                        "--resume or --init_from: its recipes and overrides), the trailing overrides and flags on top")
     p.add_argument("--log_root", default="logs", help="root folder of run logs (default logs)")
     p.add_argument("--run_name", default="", help="suffix of the run folder name")
     p.add_argument("overrides", nargs="*", help="config overrides: key.path=value, or a YAML file of settings (cfg/recipes/)")
@@ -55,6 +59,33 @@ def latest_checkpoint(task_dir: Path) -> Path:
         raise SystemExit(f"error: --resume found no run with a checkpoint under '{task_dir}'")
     ckpts = sorted(runs[-1].glob("model_*.pt"), key=lambda f: int(f.stem.split("_")[1]))
     return ckpts[-1]
+
+
+def start_checkpoint(args) -> Path | None:
+    """The checkpoint a run starts from: --checkpoint, with --resume the latest of the task's runs
+    (under the task file's experiment name: the overrides may name keys that only the recorded
+    config has), or --init_from; None for a run from scratch."""
+    from contact_explicit.tasks import load_task
+
+    if args.checkpoint or args.init_from:
+        return Path(args.checkpoint or args.init_from)
+    if args.resume:
+        task = load_task(args.task)
+        return latest_checkpoint(Path(args.log_root) / (task.agent.experiment_name or task.name))
+    return None
+
+
+def recorded_sections(checkpoint: Path | None) -> dict:
+    """``{"env": ..., "agent": ...}`` as ``checkpoint`` recorded them, for --as_trained."""
+    from contact_explicit.rl.runner import read_checkpoint_file
+    from contact_explicit.rl.trained_config import trained_config
+    from contact_explicit.utils.config import ConfigError
+
+    if checkpoint is None:
+        raise ConfigError("--as_trained takes the settings of the checkpoint a run starts from: "
+                          "give --checkpoint, --resume or --init_from")
+    infos = read_checkpoint_file(checkpoint).get("infos") or {}
+    return {section: trained_config(infos, checkpoint, section) for section in ("env", "agent")}
 
 
 def main(argv=None) -> int:
@@ -82,7 +113,13 @@ def main(argv=None) -> int:
             overrides.append(f"seed={args.seed}")
         if args.max_iterations is not None:
             overrides.append(f"agent.max_iterations={args.max_iterations}")
-        task = load_task(args.task, overrides)
+        if args.as_trained:
+            source = start_checkpoint(args)
+            if args.resume and not args.checkpoint:
+                args.checkpoint = str(source)  # the run found here, whatever experiment name it recorded
+            task = load_task(args.task, overrides, **recorded_sections(source))
+        else:
+            task = load_task(args.task, overrides)
         if task.env.num_envs < 1:
             raise ConfigError(f"--num_envs must be >= 1, got {task.env.num_envs}")
         return train(task, args)

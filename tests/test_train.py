@@ -59,6 +59,25 @@ def test_resume_under_other_settings_names_them(trained_run, tmp_path, capsys):
     assert "env.rewards.track_lin_vel_xy.weight: trained 1.5, now 2.5" in out
 
 
+def test_as_trained_resumes_under_the_checkpoints_settings(trained_run, tmp_path, capsys):
+    root, run = trained_run
+    # Neither SMALL's agent settings nor the edited reward are passed again: the checkpoint has them.
+    data = torch.load(run / "model_1.pt", weights_only=False)
+    data["infos"]["task_cfg"]["env"]["rewards"]["track_lin_vel_xy"]["weight"] = 2.5
+    torch.save(data, tmp_path / "edited.pt")
+    assert train.main(["--task", "Quadruped-Velocity", "--max_iterations", "3", "--log_root", str(tmp_path / "logs"),
+                       "--checkpoint", str(tmp_path / "edited.pt"), "--as_trained", "--num_envs", "4",
+                       "--device", "cpu"]) == 0
+    assert "differ from the checkpoint's training config" not in capsys.readouterr().out
+    (resumed,) = (tmp_path / "logs" / "Quadruped-Velocity").iterdir()
+    cfg = torch.load(resumed / "model_2.pt", weights_only=False)["infos"]["task_cfg"]
+    assert cfg["agent"]["num_steps_per_env"] == 4 and cfg["agent"]["max_iterations"] == 3
+    assert cfg["env"]["rewards"]["track_lin_vel_xy"]["weight"] == 2.5
+
+    assert train.main(["--task", "Quadruped-Velocity", "--as_trained", "--device", "cpu"]) == 2
+    assert "give --checkpoint, --resume or --init_from" in capsys.readouterr().err
+
+
 def test_entropy_coefficient_decays_linearly():
     task = small_task(overrides=("agent.algorithm.entropy_coef=0.01", "agent.algorithm.entropy_coef_final=0.002",
                                  "agent.algorithm.entropy_decay_updates=4"))

@@ -12,14 +12,14 @@ from typing import Any
 from contact_explicit.utils.config import MISSING, ConfigError, config_changes, to_dict
 
 
-def trained_env_config(infos: dict, source: Any) -> dict:
-    """The env section of the task config recorded in a checkpoint's ``infos``; ``source`` names
-    the checkpoint in the error raised when it holds none."""
+def trained_config(infos: dict, source: Any, section: str = "env") -> dict:
+    """A section (``env`` or ``agent``) of the task config recorded in a checkpoint's ``infos``;
+    ``source`` names the checkpoint in the error raised when it holds none."""
     trained = infos.get("task_cfg") or {}
-    if "env" not in trained:
+    if section not in trained:
         raise ConfigError(f"checkpoint '{source}' holds no training config (it predates configs saved with "
                           "checkpoints); pass its recipes and overrides instead")
-    return trained["env"]
+    return trained[section]
 
 
 def config_differences(infos: dict, task: Any, robot: Any, skip: tuple[str, ...] = ()) -> list[tuple[str, Any, Any]]:

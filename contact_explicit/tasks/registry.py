@@ -49,17 +49,20 @@ def task_path(name: str) -> Path:
     return tasks[name]
 
 
-def load_task_dict(name: str, overrides: list[str] | tuple[str, ...] = (), env: dict | None = None) -> dict:
-    """The raw merged mapping of a task with overrides applied (not validated); ``env``, when
-    given, replaces the task's whole ``env`` section before the overrides apply."""
+def load_task_dict(name: str, overrides: list[str] | tuple[str, ...] = (), env: dict | None = None,
+                   agent: dict | None = None) -> dict:
+    """The raw merged mapping of a task with overrides applied (not validated); ``env`` and
+    ``agent``, when given, replace the task's whole section of that name before the overrides apply."""
     data = load_yaml(task_path(name))
-    if env is not None:
-        data["env"] = copy.deepcopy(env)
+    for section, replacement in (("env", env), ("agent", agent)):
+        if replacement is not None:
+            data[section] = copy.deepcopy(replacement)
     return apply_overrides(data, list(overrides))
 
 
-def load_task(name: str, overrides: list[str] | tuple[str, ...] = (), env: dict | None = None) -> TaskCfg:
-    """Validated :class:`TaskCfg` of a task, with ``key.path=value`` overrides applied; ``env``
-    (e.g. the env config a checkpoint was trained with) replaces the task's env section first."""
-    data = load_task_dict(name, overrides, env=env)
+def load_task(name: str, overrides: list[str] | tuple[str, ...] = (), env: dict | None = None,
+              agent: dict | None = None) -> TaskCfg:
+    """Validated :class:`TaskCfg` of a task, with ``key.path=value`` overrides applied; ``env`` and
+    ``agent`` (e.g. the config a checkpoint was trained with) replace the task's sections first."""
+    data = load_task_dict(name, overrides, env=env, agent=agent)
     return from_dict(TaskCfg, data, where="task")
