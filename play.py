@@ -69,6 +69,7 @@ def main(argv: list[str] | None = None) -> int:
 
         ensure_headless_gl()
     from contact_explicit.tasks import list_tasks, load_task
+    from contact_explicit.rl.trained_config import read_trained_config
     from contact_explicit.tasks.registry import load_task_dict
     from contact_explicit.utils.config import ConfigError
 
@@ -89,8 +90,8 @@ def main(argv: list[str] | None = None) -> int:
             raise ConfigError("--as_trained needs a checkpoint to take the settings from; it cannot go with --random")
         # The task's name, not args.task, which may be a path to a task file.
         checkpoint = resolve_checkpoint(args, load_task_dict(args.task).get("name") or args.task)
-        trained_env = trained_env_config(checkpoint) if args.as_trained else None
-        task = load_task(args.task, overrides, env=trained_env)
+        trained = read_trained_config(checkpoint) if args.as_trained else {}
+        task = load_task(args.task, overrides, **trained)
         return play(task, args, checkpoint)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
@@ -113,14 +114,6 @@ def resolve_checkpoint(args: argparse.Namespace, task_name: str) -> Path | None:
         return committed
     raise ConfigError(f"no --checkpoint given and there is no committed checkpoint '{committed}'; "
                       "pass --checkpoint PATH (or --random for an untrained policy)")
-
-
-def trained_env_config(checkpoint: Path) -> dict:
-    """The env section of the task config that ``checkpoint`` was trained with, for --as_trained."""
-    from contact_explicit.rl.runner import read_checkpoint_file
-    from contact_explicit.rl.trained_config import trained_config
-
-    return trained_config(read_checkpoint_file(checkpoint).get("infos") or {}, checkpoint)
 
 
 def play(task: Any, args: argparse.Namespace, checkpoint: Path | None) -> int:

@@ -75,22 +75,10 @@ def start_checkpoint(args) -> Path | None:
     return None
 
 
-def recorded_sections(checkpoint: Path | None) -> dict:
-    """``{"env": ..., "agent": ...}`` as ``checkpoint`` recorded them, for --as_trained."""
-    from contact_explicit.rl.runner import read_checkpoint_file
-    from contact_explicit.rl.trained_config import trained_config
-    from contact_explicit.utils.config import ConfigError
-
-    if checkpoint is None:
-        raise ConfigError("--as_trained takes the settings of the checkpoint a run starts from: "
-                          "give --checkpoint, --resume or --init_from")
-    infos = read_checkpoint_file(checkpoint).get("infos") or {}
-    return {section: trained_config(infos, checkpoint, section) for section in ("env", "agent")}
-
-
 def main(argv=None) -> int:
     args = parse_args(argv)
     from contact_explicit.sim.simulation import resolve_device
+    from contact_explicit.rl.trained_config import read_trained_config
     from contact_explicit.tasks import list_tasks, load_task
     from contact_explicit.utils.config import ConfigError
 
@@ -117,7 +105,10 @@ def main(argv=None) -> int:
             source = start_checkpoint(args)
             if args.resume and not args.checkpoint:
                 args.checkpoint = str(source)  # the run found here, whatever experiment name it recorded
-            task = load_task(args.task, overrides, **recorded_sections(source))
+            if source is None:
+                raise ConfigError("--as_trained takes the settings of the checkpoint a run starts from: "
+                                  "give --checkpoint, --resume or --init_from")
+            task = load_task(args.task, overrides, **read_trained_config(source, ("env", "agent")))
         else:
             task = load_task(args.task, overrides)
         if task.env.num_envs < 1:

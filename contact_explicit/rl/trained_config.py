@@ -22,6 +22,15 @@ def trained_config(infos: dict, source: Any, section: str = "env") -> dict:
     return trained[section]
 
 
+def read_trained_config(checkpoint: Any, sections: tuple[str, ...] = ("env",)) -> dict:
+    """``{section: recorded config}`` for each of ``sections`` of the task config the checkpoint
+    file at ``checkpoint`` was trained with (for ``--as_trained``)."""
+    from contact_explicit.rl.runner import read_checkpoint_file
+
+    infos = read_checkpoint_file(checkpoint).get("infos") or {}
+    return {section: trained_config(infos, checkpoint, section) for section in sections}
+
+
 def config_differences(infos: dict, task: Any, robot: Any, skip: tuple[str, ...] = ()) -> list[tuple[str, Any, Any]]:
     """``(key, trained, now)`` for each env and robot setting in which ``task`` and the robot
     record of ``robot`` (its :class:`RobotCfg`) differ from a checkpoint's ``infos``: the user's
