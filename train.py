@@ -122,6 +122,7 @@ def main(argv=None) -> int:
 def train(task, args) -> int:
     import torch
 
+    from contact_explicit.rl.periodic_evaluation import build_evaluations
     from contact_explicit.rl.runner import Runner, make_env
     from contact_explicit.robots.robot_cfg import robot_record
     from contact_explicit.utils.config import ConfigError, to_dict
@@ -140,6 +141,8 @@ def train(task, args) -> int:
     log_dir = task_dir / stamp if dist.is_main else None
     task_dict = to_dict(task)
     runner = Runner(env, task.agent, task.name, str(log_dir) if log_dir else None, dist.device, task_dict=task_dict)
+    if dist.is_main:
+        runner.evaluations = build_evaluations(task, env)
     if resume_from is not None:
         runner.load(str(resume_from))
         runner.current_learning_iteration += 1

@@ -1,4 +1,5 @@
-"""rsl-rl's OnPolicyRunner with atomic, self-describing checkpoints and a one-line progress report."""
+"""rsl-rl's OnPolicyRunner with atomic, self-describing checkpoints, a one-line progress report and
+evaluations during training."""
 
 from __future__ import annotations
 
@@ -60,6 +61,9 @@ class Runner(OnPolicyRunner):
         self.max_iterations_hint = agent.max_iterations
         self.loaded_infos: dict = {}
         """The ``infos`` of the last checkpoint loaded (task, sizes, training config, curricula)."""
+        self.evaluations: list = []
+        """:class:`~contact_explicit.rl.periodic_evaluation.PeriodicEvaluation` s run as they fall due
+        (``agent.evaluations``; train.py builds them, on the main rank only)."""
         torch.set_float32_matmul_precision(agent.float32_matmul_precision)
         use_trajectory_split(vectorised=agent.vectorised_trajectory_split)
         try:
@@ -156,6 +160,9 @@ class Runner(OnPolicyRunner):
                   f"(collect {kw['collect_time']:.2f} s, learn {kw['learn_time']:.2f} s)  reward {rew:.2f}  "
                   f"ep len {length:.0f}  {_loss_note(kw['loss_dict'])}"
                   f"{curricula}  eta {eta / 60:.1f} min", flush=True)
+            for evaluation in self.evaluations:
+                if evaluation.due(it):
+                    evaluation(self.alg.get_policy(), it, logger.writer, self.task_name)
 
         logger.log = concise_log
 

@@ -12,7 +12,7 @@ from pathlib import Path
 import yaml
 
 from contact_explicit.tasks.task_cfg import TaskCfg
-from contact_explicit.utils.config import ConfigError, apply_overrides, from_dict, load_yaml
+from contact_explicit.utils.config import ConfigError, apply_overrides, from_dict, load_yaml, suggest
 
 #: Folder of the bundled task files.
 TASK_DIR = Path(__file__).resolve().parents[2] / "cfg" / "tasks"
@@ -41,11 +41,7 @@ def task_path(name: str) -> Path:
         return Path(name)
     tasks = _scan()
     if name not in tasks:
-        import difflib
-
-        close = difflib.get_close_matches(name, list(tasks), n=1)
-        hint = f" (did you mean '{close[0]}'?)" if close else ""
-        raise ConfigError(f"unknown task '{name}'{hint}; valid: {', '.join(tasks)}")
+        raise ConfigError(f"unknown task '{name}'{suggest(name, tasks)}")
     return tasks[name]
 
 

@@ -29,7 +29,8 @@ class ConfigError(ValueError):
     """A configuration value, key or file that cannot be used, with what would be valid."""
 
 
-def _suggest(name: str, valid: typing.Iterable[str]) -> str:
+def suggest(name: str, valid: typing.Iterable[str]) -> str:
+    """The tail of an error about ``name``: the closest of ``valid`` and all of them."""
     valid = sorted(valid)
     close = difflib.get_close_matches(name, valid, n=1)
     hint = f" (did you mean '{close[0]}'?)" if close else ""
@@ -114,7 +115,7 @@ def _copied_part(ref: Any, path: Path) -> Any:
         if not isinstance(part, dict) or name not in part:
             where = ".".join(key.split(".")[: i + 1])
             raise ConfigError(f"{path}: {COPY_KEY} '{ref}': no key '{where}' in {file}"
-                              + _suggest(name, part.keys() if isinstance(part, dict) else []))
+                              + suggest(name, part.keys() if isinstance(part, dict) else []))
         part = part[name]
     return part
 
@@ -142,7 +143,7 @@ def apply_overrides(data: dict, overrides: typing.Sequence[str]) -> dict:
             if not isinstance(child, dict):
                 where = ".".join(parts[: i + 1])
                 valid = node.keys() if isinstance(node, dict) else []
-                raise ConfigError(f"unknown config key '{where}' in override '{item}'" + _suggest(part, valid))
+                raise ConfigError(f"unknown config key '{where}' in override '{item}'" + suggest(part, valid))
             node = child
         # A new key is kept: validation against the schema reports it if it is unknown.
         node[parts[-1]] = value
@@ -181,7 +182,7 @@ def resolve_callable(name: str | Callable, where: str) -> Callable:
         if hasattr(module, name):
             return getattr(module, name)
         candidates += [n for n in dir(module) if not n.startswith("_")]
-    raise ConfigError(f"{where}: unknown term function or class '{name}'" + _suggest(name, candidates)
+    raise ConfigError(f"{where}: unknown term function or class '{name}'" + suggest(name, candidates)
                       + " (or give 'package.module:name')")
 
 
@@ -286,7 +287,7 @@ def from_dict(cls: type, data: dict, where: str = "cfg") -> Any:
     fields = {f.name: f for f in dataclasses.fields(cls) if f.init}
     for key in data:
         if key not in fields:
-            raise ConfigError(f"unknown config key '{where}.{key}'" + _suggest(key, fields))
+            raise ConfigError(f"unknown config key '{where}.{key}'" + suggest(key, fields))
     kwargs = {}
     for name, field in fields.items():
         if name in data:
@@ -346,7 +347,7 @@ def check_params(func: Callable, params: dict, where: str, skip: int) -> None:
     names = [p.name for p in args if p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY)]
     for key in params:
         if key not in names:
-            raise ConfigError(f"unknown parameter '{where}.params.{key}' of {func.__qualname__}" + _suggest(key, names))
+            raise ConfigError(f"unknown parameter '{where}.params.{key}' of {func.__qualname__}" + suggest(key, names))
     for p in args:
         if p.default is p.empty and p.name not in params and p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY):
             raise ConfigError(f"{where}: missing parameter '{p.name}' of {func.__qualname__}")

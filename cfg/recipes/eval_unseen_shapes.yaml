@@ -1,0 +1,31 @@
+# Evaluations during training of a Humanoid-Bimanual policy on the objects it never trains on: the
+# cylinder's and the sphere's reorientation at the 0.15 rad goal threshold (benchmarks/bimanual_evals.sh's
+# *_reorient015 rows on fewer envs and steps), every 200 iterations, logged under Eval/<name>/ in
+# the run's tensorboard log with one line each in the progress. Box-only training loses the
+# cylinder's turns without a sign in its own rollouts (docs/results.md, fiftieth to fifty-third
+# sessions). Add it to a run as a trailing argument:
+#   python train.py --task Humanoid-Bimanual --checkpoint CKPT --as_trained cfg/recipes/eval_unseen_shapes.yaml
+# Each evaluation's overrides apply on top of the run's own settings (its recipes and overrides).
+agent:
+  evaluations:
+    cylinder_reorient:
+      every: 200
+      num_envs: 512
+      steps: 600
+      overrides:
+        - env.commands.object_pose.params.tasks=[reorient]
+        - env.commands.object_pose.params.rot_threshold=0.15
+        - env.scene.objects.object.shape=cylinder
+        - env.scene.objects.object.size=[0.1,0.23]
+      report: [object_rot_error_at_goal_end, goals_reached_episode_mean, Episode_Termination/object_tipped]
+    sphere_reorient:
+      every: 200
+      num_envs: 512
+      steps: 600
+      overrides:
+        - env.commands.object_pose.params.tasks=[reorient]
+        - env.commands.object_pose.params.rot_threshold=0.15
+        - env.scene.objects.object.shape=sphere
+        - env.scene.objects.object.size=[0.1]
+        - env.terminations.object_tipped=null
+      report: [object_rot_error_at_goal_end, goals_reached_episode_mean, Episode_Termination/object_dropped]
