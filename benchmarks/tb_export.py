@@ -21,7 +21,8 @@ from pathlib import Path
 #: Scalars kept by default (substrings of tensorboard tags).
 DEFAULT_TAGS = ("Train/mean_reward", "Train/mean_episode_length", "Policy/mean_std", "Metrics/", "Episode/",
                 "Episode_Reward/", "Episode_Termination/", "Curriculum/", "Perf/total_fps",
-                "Loss/behavior")  # a distillation's loss
+                "Loss/behavior",  # a distillation's loss
+                "Eval/")  # agent.evaluations
 
 
 def read_events(paths: list[str], tags: tuple[str, ...]) -> dict[int, dict[str, float]]:
