@@ -108,8 +108,10 @@ def test_bad_evaluations_are_named():
 
 
 def test_the_unseen_shapes_recipe_builds_its_evaluations():
-    # The recipe's overrides are valid on the bimanual task and leave the policy's sizes alone.
-    task = load_task("Humanoid-Bimanual", ["env.num_envs=2", "cfg/recipes/eval_unseen_shapes.yaml",
+    # The recipe's overrides are valid on the bimanual task, under the lifting recipe too (whose
+    # held starts a reorient-only env refuses), and leave the policy's sizes alone.
+    task = load_task("Humanoid-Bimanual", ["env.num_envs=2", "cfg/recipes/bimanual_lift.yaml",
+                                           "cfg/recipes/eval_unseen_shapes.yaml",
                                            "agent.evaluations.cylinder_reorient.num_envs=2",
                                            "agent.evaluations.sphere_reorient.num_envs=2"])
     env = make_env(task, device="cpu", verbose=False)

@@ -5,7 +5,8 @@
 # cylinder's turns without a sign in its own rollouts (docs/results.md, fiftieth to fifty-third
 # sessions). Add it to a run as a trailing argument:
 #   python train.py --task Humanoid-Bimanual --checkpoint CKPT --as_trained cfg/recipes/eval_unseen_shapes.yaml
-# Each evaluation's overrides apply on top of the run's own settings (its recipes and overrides).
+# Each evaluation's overrides apply on top of the run's own settings (its recipes and overrides);
+# its episodes start with the object at rest on the table, whatever share of training's start held.
 agent:
   evaluations:
     cylinder_reorient:
@@ -14,6 +15,7 @@ agent:
       steps: 600
       overrides:
         - env.commands.object_pose.params.tasks=[reorient]
+        - env.events.hands_on_object.params.fraction=0.0  # from rest (a lifting run starts some held)
         - env.commands.object_pose.params.rot_threshold=0.15
         - env.scene.objects.object.shape=cylinder
         - env.scene.objects.object.size=[0.1,0.23]
@@ -24,6 +26,7 @@ agent:
       steps: 600
       overrides:
         - env.commands.object_pose.params.tasks=[reorient]
+        - env.events.hands_on_object.params.fraction=0.0  # from rest (a lifting run starts some held)
         - env.commands.object_pose.params.rot_threshold=0.15
         - env.scene.objects.object.shape=sphere
         - env.scene.objects.object.size=[0.1]
