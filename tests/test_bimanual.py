@@ -1068,6 +1068,30 @@ def test_error_axes_put_a_yaw_target_on_the_vertical_axis(tmp_path):
     assert 0.1 < z < 0.6 and max(x, y) < z / 2, (x, y, z)
 
 
+def test_contact_error_axes_measure_plays_contact_location_error(tmp_path):
+    import contact_error_axes
+    from contact_explicit.rl.evaluate import evaluate
+    from contact_explicit.rl.runner import load_for_rollout
+
+    # The reorienting checkpoint holds the box's faces in its turns. The hands' mean distances,
+    # weighted by their measured steps, are evaluate()'s contact-location error of the same seeded
+    # rollout (no episode ends in it); per hand |mean| <= rms per axis, as for any one set of vectors.
+    out = tmp_path / "contact_axes.json"
+    args = ["--checkpoint", "checkpoints/Humanoid-Bimanual.pt", "--num_envs", "4", "--steps", "150", "--tasks", "reorient"]
+    assert contact_error_axes.main([*args, "--json", str(out)]) == 0
+    hands = json.loads(out.read_text())["hands"]
+    assert len(hands) == 2
+    for name, h in hands.items():
+        assert 0.1 < h["held_share"] <= 1.0, (name, h)
+        assert all(abs(m) <= r + 1e-9 for m, r in zip(h["mean_xyz"], h["rms_xyz"])), (name, h)
+    _, env, policy = load_for_rollout("Humanoid-Bimanual", ["env.commands.object_pose.params.tasks=[reorient]"],
+                                      "checkpoints/Humanoid-Bimanual.pt", 4, "cpu", curricula=False)
+    metrics = evaluate(env, policy, steps=150, warmup_steps=50)
+    assert metrics["episodes"] == 0
+    weighted = sum(h["held_share"] * h["mean_distance"] for h in hands.values()) / sum(h["held_share"] for h in hands.values())
+    assert weighted == pytest.approx(metrics["contact_location_error"], rel=1e-4)
+
+
 def _pitch_quat(angle: float, axis: int = 1) -> torch.Tensor:
     """Unit quaternion (w first), a turn of ``angle`` about world axis ``axis`` (0 x, 1 y, 2 z), (4,)."""
     q = torch.zeros(4)
