@@ -89,7 +89,7 @@ def test_the_progress_shows_each_evaluation_and_names_an_unknown_metric(tmp_path
     out = capsys.readouterr().out
     assert f"[{TASK}] eval forward at it 1: 3 envs x 40 steps" in out
     assert "velocity_error_xy 0." in out and "velcity_error_yaw ?" in out
-    assert "note: no metric 'velcity_error_yaw'" in out
+    assert "note: no metric 'velcity_error_yaw' (did you mean 'velocity_error_xy'?)" in out
 
 
 def test_bad_evaluations_are_named():

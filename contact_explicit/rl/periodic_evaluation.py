@@ -13,6 +13,7 @@ starts from the task's seed, so two iterations' results differ by the policy onl
 from __future__ import annotations
 
 import contextlib
+import difflib
 import math
 import time
 from dataclasses import dataclass
@@ -22,7 +23,7 @@ import torch
 
 from contact_explicit.rl.agent_cfg import EvaluationCfg
 from contact_explicit.rl.evaluate import evaluate
-from contact_explicit.utils.config import ConfigError, suggest, to_dict
+from contact_explicit.utils.config import ConfigError, to_dict
 
 __all__ = ["PeriodicEvaluation", "build_evaluations", "seeded_rng"]
 
@@ -67,7 +68,10 @@ class PeriodicEvaluation:
                 f"{self.cfg.steps} steps in {seconds:.1f} s  {shown}").rstrip()
         missing = [key for key in self.cfg.report if key not in metrics]
         if missing:
-            line += f"\n    note: no metric {', '.join(map(repr, missing))}{suggest(missing[0], metrics)}"
+            close = difflib.get_close_matches(missing[0], metrics, n=1)
+            hint = f" (did you mean '{close[0]}'?)" if close else ""
+            line += (f"\n    note: no metric {', '.join(map(repr, missing))}{hint}; tensorboard's "
+                     f"Eval/{self.name}/ has all of them")
         return line
 
     def __call__(self, actor: torch.nn.Module, iteration: int, writer: Any, task_name: str) -> dict[str, float]:
