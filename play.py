@@ -187,7 +187,7 @@ def training_config_note(infos: dict, task: Any, robot: Any, most: int = 12) -> 
     training config (the user's overrides, or the task or robot changed since the checkpoint was
     trained), so that a policy played under other settings than it learnt under says so; none
     when they agree."""
-    from contact_explicit.rl.trained_config import config_differences, format_change
+    from contact_explicit.rl.trained_config import change_note, config_differences
 
     changes = config_differences(infos, task, robot, skip=PLAY_SETTINGS)
     if not changes:
@@ -196,15 +196,9 @@ def training_config_note(infos: dict, task: Any, robot: Any, most: int = 12) -> 
     # so that a recipe's training-only terms do not crowd out the settings that change behaviour.
     rewards = [c for c in changes if c[0].startswith(REWARD_SETTINGS)]
     acting = [c for c in changes if not c[0].startswith(REWARD_SETTINGS)]
-    lines = [f"[{task.name}] note: {len(changes)} setting(s) differ from the checkpoint's training config:"]
-    lines += [format_change(*c) for c in acting[:most]]
-    room = max(most - len(acting), 0)
-    if rewards and room:
-        lines.append("  rewards only (they change the rewards reported, not the actions):")
-        lines += [format_change(*c) for c in rewards[:room]]
-    if len(changes) > most:
-        lines.append(f"    ... and {len(changes) - most} more")
-    return lines
+    return change_note(f"[{task.name}] note: {len(changes)} setting(s) differ from the checkpoint's training config:",
+                       [(None, acting), ("  rewards only (they change the rewards reported, not the actions):", rewards)],
+                       most)
 
 
 # Video -------------------------------------------------------------------------------------

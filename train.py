@@ -202,17 +202,14 @@ def resume_config_note(infos: dict, task, robot, most: int = 12) -> list[str]:
     checkpoint's training config (a recipe or override not passed again, or the task or robot
     changed since), so that a run does not go on under other settings unannounced; none when
     they agree."""
-    from contact_explicit.rl.trained_config import config_differences, format_change
+    from contact_explicit.rl.trained_config import change_note, config_differences
 
     changes = config_differences(infos, task, robot, skip=RESUME_SETTINGS)
     if not changes:
         return []
-    lines = [f"[{task.name}] note: resuming under {len(changes)} setting(s) that differ from the checkpoint's "
-             "training config (pass the run's recipes and overrides again to go on as before):"]
-    lines += [format_change(*c) for c in changes[:most]]
-    if len(changes) > most:
-        lines.append(f"    ... and {len(changes) - most} more")
-    return lines
+    return change_note(f"[{task.name}] note: resuming under {len(changes)} setting(s) that differ from the checkpoint's "
+                       "training config (pass the run's recipes and overrides again to go on as before):",
+                       [(None, changes)], most)
 
 
 @contextlib.contextmanager

@@ -53,3 +53,20 @@ def config_differences(infos: dict, task: Any, robot: Any, skip: tuple[str, ...]
 def format_change(key: str, trained: Any, now: Any) -> str:
     """One indented note line for a setting that differs from training."""
     return f"    {key}: trained {trained!r}, now {now!r}"
+
+
+def change_note(header: str, groups: list[tuple[str | None, list[tuple[str, Any, Any]]]], most: int = 12) -> list[str]:
+    """``header``, then up to ``most`` :func:`format_change` lines of ``groups`` in order (each
+    group's ``(heading, changes)``, its heading above it when it has one and shows a line), then
+    how many were left out."""
+    lines, room = [header], most
+    for heading, changes in groups:
+        shown = changes[:room]
+        if shown and heading:
+            lines.append(heading)
+        lines += [format_change(*c) for c in shown]
+        room -= len(shown)
+    left = sum(len(changes) for _, changes in groups) - most
+    if left > 0:
+        lines.append(f"    ... and {left} more")
+    return lines
