@@ -141,8 +141,6 @@ def train(task, args) -> int:
     log_dir = task_dir / stamp if dist.is_main else None
     task_dict = to_dict(task)
     runner = Runner(env, task.agent, task.name, str(log_dir) if log_dir else None, dist.device, task_dict=task_dict)
-    if dist.is_main:
-        runner.evaluations = build_evaluations(task, env)
     if resume_from is not None:
         runner.load(str(resume_from))
         runner.current_learning_iteration += 1
@@ -165,6 +163,10 @@ def train(task, args) -> int:
         raise ConfigError(f"agent.max_iterations={task.agent.max_iterations} leaves nothing to train after "
                           f"iteration {runner.current_learning_iteration - 1} of '{resume_from}'; give a larger "
                           f"total, e.g. --max_iterations {runner.current_learning_iteration + task.agent.max_iterations}")
+    if dist.is_main:
+        # After the checks above, so that a refused run builds no evaluation envs; before the log
+        # folder, so that a bad evaluation leaves no empty run behind.
+        runner.evaluations = build_evaluations(task, env)
     if log_dir is not None:
         log_dir.mkdir(parents=True, exist_ok=True)
         (log_dir / "task.yaml").write_text(yaml.safe_dump(task_dict, sort_keys=False))
