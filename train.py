@@ -124,7 +124,6 @@ def train(task, args) -> int:
 
     from contact_explicit.rl.periodic_evaluation import build_evaluations
     from contact_explicit.rl.runner import Runner, make_env
-    from contact_explicit.robots.robot_cfg import robot_record
     from contact_explicit.utils.config import ConfigError, to_dict
     from contact_explicit.rl.distributed import distributed_context
 
@@ -170,7 +169,7 @@ def train(task, args) -> int:
     if log_dir is not None:
         log_dir.mkdir(parents=True, exist_ok=True)
         (log_dir / "task.yaml").write_text(yaml.safe_dump(task_dict, sort_keys=False))
-        (log_dir / "robot.yaml").write_text(yaml.safe_dump(robot_record(env.robot.cfg), sort_keys=False))
+        (log_dir / "robot.yaml").write_text(yaml.safe_dump(runner.robot_cfg_record, sort_keys=False))
         print(f"logging to {log_dir}")
     try:
         with _signals_interrupt():
