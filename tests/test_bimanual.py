@@ -1092,6 +1092,31 @@ def test_contact_error_axes_measure_plays_contact_location_error(tmp_path):
     assert weighted == pytest.approx(metrics["contact_location_error"], rel=1e-4)
 
 
+def test_repose_profile_splits_plays_pose_errors(tmp_path):
+    import repose_profile
+
+    # One target 5 cm straight up, which the hanging-grip policy lifts the box to within seconds,
+    # so goals are reached inside the rollout. Each split's contributions sum to evaluate()'s mean
+    # errors over the same measured steps; time under a goal never exceeds time in the episode, so
+    # the time-since-goal shares lead the time-since-start ones bin by bin.
+    out = tmp_path / "profile.json"
+    assert repose_profile.main(["--checkpoint", "checkpoints/Humanoid-Bimanual-hang-gpu-it8357.pt", "--num_envs", "4",
+                                "--steps", "200", "--seconds_bins", "5", "--json", str(out),
+                                "cfg/recipes/g1_damped_arms.yaml", "env.commands.object_pose.params.repose_grip=hanging",
+                                "env.commands.object_pose.params.pos_range={x: [0.0, 0.0], y: [0.0, 0.0], z: [0.05, 0.05]}",
+                                "env.commands.object_pose.params.rot_range={roll: [0.0, 0.0], pitch: [0.0, 0.0], yaw: [0.0, 0.0]}"]) == 0
+    r = json.loads(out.read_text())
+    for key in ("goal", "since_goal", "since_start"):
+        assert sum(b["share"] for b in r[key]) == pytest.approx(1.0)
+        assert sum(b["pos_contribution"] for b in r[key]) == pytest.approx(r["object_pos_error"], rel=1e-9)
+        assert sum(b["rot_contribution"] for b in r[key]) == pytest.approx(r["object_rot_error"], rel=1e-9)
+    assert any(b["bin"] >= 1 for b in r["goal"]), r["goal"]          # goals were reached
+    cumulative = {key: torch.cumsum(torch.tensor([sum(b["share"] for b in r[key] if b["bin"] == i) for i in range(5)]), 0)
+                  for key in ("since_goal", "since_start")}
+    assert bool((cumulative["since_goal"] >= cumulative["since_start"] - 1e-12).all()), cumulative
+    assert cumulative["since_goal"][0] > cumulative["since_start"][0]     # a goal reached restarts its clock
+
+
 def _pitch_quat(angle: float, axis: int = 1) -> torch.Tensor:
     """Unit quaternion (w first), a turn of ``angle`` about world axis ``axis`` (0 x, 1 y, 2 z), (4,)."""
     q = torch.zeros(4)

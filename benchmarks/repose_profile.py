@@ -1,0 +1,129 @@
+"""Where a repose policy's mean pose error comes from: the error split by goal and by time.
+
+Rolls a Humanoid-Bimanual policy out on repose only (noise-free, the ranges as configured, play.py's
+evaluator and its choice of measured steps) and splits its object position and rotation errors
+over the measured env steps three ways: by the goal the env is on (0 = its episode's first target,
+1 after one goal reached, ...), by the seconds since that goal was set (at the episode's start or
+when the previous one was reached), and by the seconds since the episode began. Per bin: its share
+of the steps, its mean errors, the share of its steps with the object in the air, and what it adds
+to the overall mean (share times mean error), so the bins' contributions sum to play.py's
+``object_pos_error`` and ``object_rot_error``. A goal that is never reached keeps its steps in one
+goal bin and in the late time-since-goal bins; slow first lifts show in the early episode bins.
+
+    python benchmarks/repose_profile.py --checkpoint CKPT --num_envs 64 --steps 1050 \
+        cfg/recipes/g1_damped_arms.yaml env.commands.object_pose.params.repose_grip=hanging
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import torch
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+#: Goal bins: 0 .. MAX_GOAL_BIN - 1, the last one holding every later goal too.
+MAX_GOAL_BIN = 6
+
+
+class ReposeProfile:
+    """Sums of (steps, position error, rotation error, object in the air) per bin, accumulated by
+    :meth:`__call__` as an :func:`~contact_explicit.rl.evaluate.evaluate` callback."""
+
+    def __init__(self, env, term_name: str, object_name: str, seconds_bins: int):
+        self.env, self.term, self.object = env, env.command_manager.terms[term_name], env.objects[object_name]
+        self.steps_per_s = round(1.0 / env.step_dt)
+        n, dev = env.num_envs, env.device
+        self.goal = torch.zeros(n, dtype=torch.long, device=dev)          # goals reached this episode
+        self.goal_age = torch.zeros(n, dtype=torch.long, device=dev)      # env steps under the current goal
+        self.seconds_bins = seconds_bins
+        self.sums = {key: torch.zeros(bins, 4, dtype=torch.float64, device=dev)
+                     for key, bins in (("goal", MAX_GOAL_BIN), ("since_goal", seconds_bins), ("since_start", seconds_bins))}
+
+    def __call__(self, step: int, evaluator) -> None:
+        env, term = self.env, self.term
+        # This step's env state: a reset env starts afresh, a reached goal moves the env to the next.
+        started = env.episode_length_buf == 0
+        self.goal.masked_fill_(started, 0)
+        self.goal_age.add_(1).masked_fill_(started, 0)
+        reached = term.goal_reached > 0
+        self.goal.add_(reached.long())
+        self.goal_age.masked_fill_(reached, 0)
+        if step <= evaluator.warmup_steps:
+            return
+        valid = (env.episode_length_buf >= evaluator.min_episode_steps).to(torch.float64)
+        row = torch.stack([valid, term.pos_error.to(torch.float64) * valid, term.rot_error.to(torch.float64) * valid,
+                           (~self.object.supported).to(torch.float64) * valid], dim=1)       # (num_envs, 4)
+        last = self.seconds_bins - 1
+        for key, index in (("goal", self.goal.clamp(max=MAX_GOAL_BIN - 1)),
+                           ("since_goal", (self.goal_age // self.steps_per_s).clamp(max=last)),
+                           ("since_start", (env.episode_length_buf.long() // self.steps_per_s).clamp(max=last))):
+            self.sums[key].index_add_(0, index, row)
+
+    def table(self, key: str) -> list[dict]:
+        """Per bin of ``key``: share of the measured steps, mean errors, share in the air and the
+        contributions to the overall mean errors."""
+        s = self.sums[key].cpu()
+        total = float(s[:, 0].sum())
+        rows = []
+        for i, (n, pos, rot, air) in enumerate(s.tolist()):
+            if n == 0:
+                continue
+            rows.append({"bin": i, "share": n / total, "pos_error": pos / n, "rot_error": rot / n, "in_air": air / n,
+                         "pos_contribution": pos / total, "rot_contribution": rot / total})
+        return rows
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--checkpoint", required=True, help="a Humanoid-Bimanual checkpoint")
+    p.add_argument("--task", default="Humanoid-Bimanual")
+    p.add_argument("--num_envs", type=int, default=64)
+    p.add_argument("--steps", type=int, default=1050, help="env steps to roll out (default 1050, 21 s)")
+    p.add_argument("--warmup_steps", type=int, default=50, help="steps left out first, as play.py (default 50)")
+    p.add_argument("--seconds_bins", type=int, default=12, help="1 s bins of the time splits, the last open (default 12)")
+    p.add_argument("--device", default="cpu")
+    p.add_argument("--json", default=None, metavar="FILE", help="also write the tables to FILE")
+    p.add_argument("overrides", nargs="*", help="config overrides key=value, or recipe YAML files")
+    args = p.parse_args(argv)
+    if args.steps <= args.warmup_steps:
+        p.error(f"--steps must exceed --warmup_steps ({args.warmup_steps}), got {args.steps}")
+    if args.seconds_bins < 1:
+        p.error(f"--seconds_bins must be at least 1, got {args.seconds_bins}")
+
+    from contact_explicit.rl.evaluate import evaluate
+    from contact_explicit.rl.runner import load_for_rollout
+    from contact_explicit.utils.config import ConfigError
+    from contact_explicit.utils.io import write_json
+
+    try:   # the ranges as configured (no curriculum), as play.py evaluates them
+        _, env, policy = load_for_rollout(args.task, ["env.commands.object_pose.params.tasks=[repose]", *args.overrides],
+                                          args.checkpoint, args.num_envs, args.device, curricula=False)
+    except ConfigError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    profile = ReposeProfile(env, "object_pose", "object", args.seconds_bins)
+    metrics = evaluate(env, policy, args.steps, warmup_steps=args.warmup_steps, callback=profile)
+    tables = {key: profile.table(key) for key in profile.sums}
+    titles = {"goal": "goal (0 = the episode's first target; the last bin holds the later ones)",
+              "since_goal": "seconds since the goal was set", "since_start": "seconds since the episode began"}
+    for key, rows in tables.items():
+        print(f"by {titles[key]}:")
+        print("  bin   share  pos (m)  rot (rad)  in air  adds pos / rot")
+        for r in rows:
+            print(f"  {r['bin']:3d}  {r['share']:6.3f}  {r['pos_error']:7.3f}  {r['rot_error']:9.3f}  {r['in_air']:6.2f}"
+                  f"  {r['pos_contribution']:.4f} / {r['rot_contribution']:.4f}")
+    print(f"all measured steps: {metrics['object_pos_error']:.4f} m, {metrics['object_rot_error']:.4f} rad "
+          f"(per-episode means {metrics['object_pos_error_episode_mean']:.4f} m, "
+          f"{metrics['object_rot_error_episode_mean']:.4f} rad over {metrics['episodes']:.0f} episodes)")
+    if args.json:
+        write_json(args.json, {"checkpoint": str(args.checkpoint), "num_envs": args.num_envs, "steps": args.steps,
+                               "overrides": args.overrides, "object_pos_error": metrics["object_pos_error"],
+                               "object_rot_error": metrics["object_rot_error"], **tables})
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
