@@ -103,6 +103,13 @@ def test_bad_evaluations_are_named():
         build_evaluations(other_obs, train_env)
     with pytest.raises(ConfigError, match=r"agent\.evaluations\.fwd.*every must be >= 1, got 0"):
         small_task(overrides=("agent.evaluations={fwd: {every: 0}}",))
+    # Episode means from a rollout shorter than an episode are those of the episodes cut short.
+    short = small_task(overrides=("agent.evaluations={fwd: {steps: 40, warmup_steps: 2, report: [velocity_error_xy, fall_rate, "
+                                  "goals_reached_episode_mean, Episode_Termination/base_contact]}}",))
+    with pytest.raises(ConfigError, match=r"agent\.evaluations\.fwd: reports 'fall_rate', 'goals_reached_episode_mean', "
+                                          r"'Episode_Termination/base_contact', taken over finished episodes, but its 40 "
+                                          r"steps .* set steps >= \d+"):
+        build_evaluations(short, train_env)
     with pytest.raises(ConfigError, match=r"warmup_steps must be in \[0, steps=10\), got 10"):
         small_task(overrides=("agent.evaluations={fwd: {steps: 10, warmup_steps: 10}}",))
 

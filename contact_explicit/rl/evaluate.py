@@ -53,12 +53,21 @@ from tensordict import TensorDict
 from contact_explicit.mdp.commands.contact_goal import ContactGoalBase
 from contact_explicit.mdp.commands.velocity import UniformVelocityCommand
 
-__all__ = ["EPISODE_LOG_PREFIXES", "Evaluator", "count_command_deviations", "evaluate"]
+__all__ = ["EPISODE_LOG_PREFIXES", "Evaluator", "count_command_deviations", "evaluate", "is_episode_metric"]
 
 #: ``extras["log"]`` keys with these prefixes are per-episode means (weighted by episode count).
 EPISODE_LOG_PREFIXES: tuple[str, ...] = ("Episode", "Metrics/")
 
 Policy = Callable[[TensorDict], torch.Tensor]
+
+
+def is_episode_metric(key: str) -> bool:
+    """Whether :meth:`Evaluator.result`'s ``key`` is taken over finished episodes only (an episode
+    mean or share, a fall rate, an episode log), so that a rollout shorter than an episode reports
+    it for the episodes cut short, its failures, alone."""
+    leaf = key.rsplit("/", 1)[-1]
+    return (key.startswith(EPISODE_LOG_PREFIXES) or leaf in ("fall_rate", "episodes", "measured_episodes")
+            or leaf.endswith(("_episode_mean", "_episode_se", "_share")))
 
 
 class Evaluator:

@@ -22,7 +22,7 @@ from typing import Any
 import torch
 
 from contact_explicit.rl.agent_cfg import EvaluationCfg
-from contact_explicit.rl.evaluate import evaluate
+from contact_explicit.rl.evaluate import evaluate, is_episode_metric
 from contact_explicit.utils.config import ConfigError, to_dict
 
 __all__ = ["PeriodicEvaluation", "build_evaluations", "seeded_rng"]
@@ -106,9 +106,9 @@ def _number(value: Any) -> str:
 
 def build_evaluations(task: Any, train_env: Any) -> list[PeriodicEvaluation]:
     """The evaluations of ``task.agent.evaluations``, each with its env on ``train_env``'s device:
-    the run's config (``task``) with the evaluation's overrides on top. Bad overrides, or ones that
-    change the observation or action sizes the policy was built for, raise :class:`ConfigError`
-    naming the evaluation."""
+    the run's config (``task``) with the evaluation's overrides on top. Bad overrides, ones that
+    change the observation or action sizes the policy was built for, or a report of episode metrics
+    from a rollout shorter than an episode raise :class:`ConfigError` naming the evaluation."""
     from contact_explicit.rl.runner import checkpoint_signature, make_env
     from contact_explicit.tasks import load_task
 
@@ -130,5 +130,13 @@ def build_evaluations(task: Any, train_env: Any) -> list[PeriodicEvaluation]:
         if sizes != trained:
             raise ConfigError(f"{where}: its overrides change the policy's inputs or outputs ({sizes}, "
                               f"training's {trained}); an evaluation can change the world, not the observations")
+        # Every env's first episode has ended (timed out at the latest) only after a full episode;
+        # before that, episode means and shares are those of the episodes cut short, the failures.
+        per_episode = [key for key in cfg.report if is_episode_metric(key)]
+        if per_episode and cfg.steps < env.max_episode_length:
+            raise ConfigError(f"{where}: reports {', '.join(map(repr, per_episode))}, taken over finished episodes, "
+                              f"but its {cfg.steps} steps end only the episodes cut short (an episode is "
+                              f"{env.max_episode_length} steps): set steps >= {env.max_episode_length} or report "
+                              f"per-step metrics (e.g. object_rot_error_at_goal_end, goal_ends)")
         evaluations.append(PeriodicEvaluation(name, cfg, env, task.seed))
     return evaluations
