@@ -1183,3 +1183,27 @@ def test_a_hanging_grip_needs_two_opposite_rays_off_the_centre():
     with pytest.raises(ConfigError, match=r"repose_grip: invalid value 'hung'; valid: 'fixed', 'hanging'"):
         make_env(small_task("Humanoid-Bimanual", 1, ("env.commands.object_pose.params.repose_grip=hung",)),
                  device="cpu", verbose=False)
+
+
+def test_palm_friction_recipe_sets_the_torsional_friction_of_hand_object_contacts_only():
+    from contact_explicit.tasks import load_task
+
+    # The recipe changes the object's friction and nothing else of it; the contact priorities then
+    # give a hand touching the box the box's torsional 0.02 m, and the box on the table the table's.
+    task = load_task("Humanoid-Bimanual", ["env.num_envs=1", "cfg/recipes/palm_friction.yaml"])
+    obj = task.env.scene.objects["object"]
+    assert (obj.shape, obj.size, obj.mass) == ("cuboid", [0.2, 0.2, 0.23], 0.6)
+    assert obj.friction == [2.0, 0.02, 0.0001]
+    m = build_scene(task.env.scene).model
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    box, table, hand = m.geom("object").id, m.geom("table").id, m.geom("left_hand").id
+    under = [c for c in d.contact[:d.ncon] if {c.geom1, c.geom2} == {box, table}]
+    assert under and all(c.friction[2] == pytest.approx(0.005) for c in under)
+    # The box lifted off the table, its -y face 3 mm into the left hand (which lies on the +y side).
+    qadr = m.jnt_qposadr[m.joint("object").id]
+    radius, half_width = m.geom_size[hand, 0], obj.size[1] / 2
+    d.qpos[qadr:qadr + 3] = d.geom_xpos[hand] - np.array([0.0, radius + half_width - 0.003, 0.0])
+    mujoco.mj_forward(m, d)
+    held = [c for c in d.contact[:d.ncon] if {c.geom1, c.geom2} == {box, hand}]
+    assert held and all(c.friction[0] == pytest.approx(2.0) and c.friction[2] == pytest.approx(0.02) for c in held)
