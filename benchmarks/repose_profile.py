@@ -5,9 +5,10 @@ evaluator and its choice of measured steps) and splits its object position and r
 over the measured env steps three ways: by the goal the env is on (0 = its episode's first target,
 1 after one goal reached, ...), by the seconds since that goal was set (at the episode's start or
 when the previous one was reached), and by the seconds since the episode began. Per bin: its share
-of the steps, its mean errors, the share of its steps with the object in the air, and what it adds
-to the overall mean (share times mean error), so the bins' contributions sum to play.py's
-``object_pos_error`` and ``object_rot_error``. A goal that is never reached keeps its steps in one
+of the steps, its mean errors, the share of its steps with the object in the air, the shares within
+the goal's position threshold and within its rotation threshold (which of the two holds a goal
+back), and what it adds to the overall mean (share times mean error), so the bins' contributions
+sum to play.py's ``object_pos_error`` and ``object_rot_error``. A goal that is never reached keeps its steps in one
 goal bin and in the late time-since-goal bins; slow first lifts show in the early episode bins.
 
     python benchmarks/repose_profile.py --checkpoint CKPT --num_envs 64 --steps 1050 \
@@ -29,8 +30,9 @@ MAX_GOAL_BIN = 6
 
 
 class ReposeProfile:
-    """Sums of (steps, position error, rotation error, object in the air) per bin, accumulated by
-    :meth:`__call__` as an :func:`~contact_explicit.rl.evaluate.evaluate` callback."""
+    """Sums of (steps, position error, rotation error, object in the air, within the position
+    threshold, within the rotation threshold) per bin, accumulated by :meth:`__call__` as an
+    :func:`~contact_explicit.rl.evaluate.evaluate` callback."""
 
     def __init__(self, env, term_name: str, object_name: str, seconds_bins: int):
         self.env, self.term, self.object = env, env.command_manager.terms[term_name], env.objects[object_name]
@@ -39,7 +41,7 @@ class ReposeProfile:
         self.goal = torch.zeros(n, dtype=torch.long, device=dev)          # goals reached this episode
         self.goal_age = torch.zeros(n, dtype=torch.long, device=dev)      # env steps under the current goal
         self.seconds_bins = seconds_bins
-        self.sums = {key: torch.zeros(bins, 4, dtype=torch.float64, device=dev)
+        self.sums = {key: torch.zeros(bins, 6, dtype=torch.float64, device=dev)
                      for key, bins in (("goal", MAX_GOAL_BIN), ("since_goal", seconds_bins), ("since_start", seconds_bins))}
 
     def __call__(self, step: int, evaluator) -> None:
@@ -54,8 +56,11 @@ class ReposeProfile:
         if step <= evaluator.warmup_steps:
             return
         valid = (env.episode_length_buf >= evaluator.min_episode_steps).to(torch.float64)
-        row = torch.stack([valid, term.pos_error.to(torch.float64) * valid, term.rot_error.to(torch.float64) * valid,
-                           (~self.object.supported).to(torch.float64) * valid], dim=1)       # (num_envs, 4)
+        pos, rot, f64 = term.pos_error, term.rot_error, torch.float64
+        p = term.params
+        row = torch.stack([valid, pos.to(f64) * valid, rot.to(f64) * valid, (~self.object.supported).to(f64) * valid,
+                           (pos < p.pos_threshold).to(f64) * valid, (rot < p.rot_threshold).to(f64) * valid],
+                          dim=1)                                                        # (num_envs, 6)
         last = self.seconds_bins - 1
         for key, index in (("goal", self.goal.clamp(max=MAX_GOAL_BIN - 1)),
                            ("since_goal", (self.goal_age // self.steps_per_s).clamp(max=last)),
@@ -63,15 +68,16 @@ class ReposeProfile:
             self.sums[key].index_add_(0, index, row)
 
     def table(self, key: str) -> list[dict]:
-        """Per bin of ``key``: share of the measured steps, mean errors, share in the air and the
-        contributions to the overall mean errors."""
+        """Per bin of ``key``: share of the measured steps, mean errors, shares in the air and within
+        each threshold, and the contributions to the overall mean errors."""
         s = self.sums[key].cpu()
         total = float(s[:, 0].sum())
         rows = []
-        for i, (n, pos, rot, air) in enumerate(s.tolist()):
+        for i, (n, pos, rot, air, pos_ok, rot_ok) in enumerate(s.tolist()):
             if n == 0:
                 continue
             rows.append({"bin": i, "share": n / total, "pos_error": pos / n, "rot_error": rot / n, "in_air": air / n,
+                         "within_pos_threshold": pos_ok / n, "within_rot_threshold": rot_ok / n,
                          "pos_contribution": pos / total, "rot_contribution": rot / total})
         return rows
 
@@ -111,9 +117,10 @@ def main(argv: list[str] | None = None) -> int:
               "since_goal": "seconds since the goal was set", "since_start": "seconds since the episode began"}
     for key, rows in tables.items():
         print(f"by {titles[key]}:")
-        print("  bin   share  pos (m)  rot (rad)  in air  adds pos / rot")
+        print("  bin   share  pos (m)  rot (rad)  in air  pos ok  rot ok  adds pos / rot")
         for r in rows:
             print(f"  {r['bin']:3d}  {r['share']:6.3f}  {r['pos_error']:7.3f}  {r['rot_error']:9.3f}  {r['in_air']:6.2f}"
+                  f"  {r['within_pos_threshold']:6.2f}  {r['within_rot_threshold']:6.2f}"
                   f"  {r['pos_contribution']:.4f} / {r['rot_contribution']:.4f}")
     print(f"all measured steps: {metrics['object_pos_error']:.4f} m, {metrics['object_rot_error']:.4f} rad "
           f"(per-episode means {metrics['object_pos_error_episode_mean']:.4f} m, "

@@ -1111,6 +1111,12 @@ def test_repose_profile_splits_plays_pose_errors(tmp_path):
         assert sum(b["pos_contribution"] for b in r[key]) == pytest.approx(r["object_pos_error"], rel=1e-9)
         assert sum(b["rot_contribution"] for b in r[key]) == pytest.approx(r["object_rot_error"], rel=1e-9)
     assert any(b["bin"] >= 1 for b in r["goal"]), r["goal"]          # goals were reached
+    for b in r["goal"]:   # shares of steps
+        assert 0.0 <= b["within_pos_threshold"] <= 1.0 and 0.0 <= b["within_rot_threshold"] <= 1.0, b
+    # At the first target straight up, the box at rest is 5 cm below it: outside the position
+    # threshold until lifted, inside the rotation threshold (no turn asked) nearly throughout.
+    first = r["goal"][0]
+    assert first["within_rot_threshold"] > first["within_pos_threshold"], first
     cumulative = {key: torch.cumsum(torch.tensor([sum(b["share"] for b in r[key] if b["bin"] == i) for i in range(5)]), 0)
                   for key in ("since_goal", "since_start")}
     assert bool((cumulative["since_goal"] >= cumulative["since_start"] - 1e-12).all()), cumulative
