@@ -8,8 +8,9 @@ when the previous one was reached), and by the seconds since the episode began. 
 of the steps, its mean errors, the share of its steps with the object in the air, the shares within
 the goal's position threshold and within its rotation threshold (which of the two holds a goal
 back), and what it adds to the overall mean (share times mean error), so the bins' contributions
-sum to play.py's ``object_pos_error`` and ``object_rot_error``. A goal that is never reached keeps its steps in one
-goal bin and in the late time-since-goal bins; slow first lifts show in the early episode bins.
+sum to play.py's ``object_pos_error`` and ``object_rot_error``. A goal that is never reached keeps
+its steps in one goal bin and in the late time-since-goal bins; slow first lifts show in the early
+episode bins.
 
     python benchmarks/repose_profile.py --checkpoint CKPT --num_envs 64 --steps 1050 \
         cfg/recipes/g1_damped_arms.yaml env.commands.object_pose.params.repose_grip=hanging
