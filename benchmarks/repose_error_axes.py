@@ -14,13 +14,9 @@ with it on the table.
 
 from __future__ import annotations
 
-import argparse
-import sys
-from pathlib import Path
-
 import torch
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+from bimanual_rollout import load_rollout, rollout_parser
 
 WARMUP_STEPS = 50
 
@@ -35,29 +31,18 @@ def rotation_vector(q: torch.Tensor) -> torch.Tensor:
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--checkpoint", required=True, help="a Humanoid-Bimanual checkpoint")
-    p.add_argument("--task", default="Humanoid-Bimanual")
-    p.add_argument("--num_envs", type=int, default=32)
-    p.add_argument("--steps", type=int, default=500, help="env steps to roll out (default 500, 10 s)")
-    p.add_argument("--device", default="cpu")
-    p.add_argument("--json", default=None, metavar="FILE", help="also write the figures to FILE")
-    p.add_argument("overrides", nargs="*", help="config overrides key=value")
+    p = rollout_parser(__doc__, num_envs=32, steps=500)
     args = p.parse_args(argv)
     if args.steps <= WARMUP_STEPS:
         p.error(f"--steps must exceed the {WARMUP_STEPS} warm-up steps, got {args.steps}")
 
-    from contact_explicit.rl.runner import load_for_rollout
-    from contact_explicit.utils.config import ConfigError
     from contact_explicit.utils.io import write_json
     from contact_explicit.utils.math import quat_conjugate, quat_mul
 
-    try:   # the ranges as configured (no curriculum), as play.py evaluates them
-        _, env, policy = load_for_rollout(args.task, ["env.commands.object_pose.params.tasks=[repose]", *args.overrides],
-                                          args.checkpoint, args.num_envs, args.device, curricula=False)
-    except ConfigError as err:
-        print(f"error: {err}", file=sys.stderr)
+    loaded = load_rollout(args, "repose")
+    if loaded is None:
         return 2
+    env, policy = loaded
     obj, cmd = env.objects["object"], env.command_manager.terms["object_pose"]
     obs = env.reset()
     policy.reset()

@@ -18,13 +18,9 @@ episode bins.
 
 from __future__ import annotations
 
-import argparse
-import sys
-from pathlib import Path
-
 import torch
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+from bimanual_rollout import load_rollout, rollout_parser
 
 #: Goal bins: 0 .. MAX_GOAL_BIN - 1, the last one holding every later goal too.
 MAX_GOAL_BIN = 6
@@ -84,16 +80,9 @@ class ReposeProfile:
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--checkpoint", required=True, help="a Humanoid-Bimanual checkpoint")
-    p.add_argument("--task", default="Humanoid-Bimanual")
-    p.add_argument("--num_envs", type=int, default=64)
-    p.add_argument("--steps", type=int, default=1050, help="env steps to roll out (default 1050, 21 s)")
+    p = rollout_parser(__doc__, num_envs=64, steps=1050)
     p.add_argument("--warmup_steps", type=int, default=50, help="steps left out first, as play.py (default 50)")
     p.add_argument("--seconds_bins", type=int, default=12, help="1 s bins of the time splits, the last open (default 12)")
-    p.add_argument("--device", default="cpu")
-    p.add_argument("--json", default=None, metavar="FILE", help="also write the tables to FILE")
-    p.add_argument("overrides", nargs="*", help="config overrides key=value, or recipe YAML files")
     args = p.parse_args(argv)
     if args.steps <= args.warmup_steps:
         p.error(f"--steps must exceed --warmup_steps ({args.warmup_steps}), got {args.steps}")
@@ -101,16 +90,12 @@ def main(argv: list[str] | None = None) -> int:
         p.error(f"--seconds_bins must be at least 1, got {args.seconds_bins}")
 
     from contact_explicit.rl.evaluate import evaluate
-    from contact_explicit.rl.runner import load_for_rollout
-    from contact_explicit.utils.config import ConfigError
     from contact_explicit.utils.io import write_json
 
-    try:   # the ranges as configured (no curriculum), as play.py evaluates them
-        _, env, policy = load_for_rollout(args.task, ["env.commands.object_pose.params.tasks=[repose]", *args.overrides],
-                                          args.checkpoint, args.num_envs, args.device, curricula=False)
-    except ConfigError as err:
-        print(f"error: {err}", file=sys.stderr)
+    loaded = load_rollout(args, "repose")
+    if loaded is None:
         return 2
+    env, policy = loaded
     profile = ReposeProfile(env, "object_pose", "object", args.seconds_bins)
     metrics = evaluate(env, policy, args.steps, warmup_steps=args.warmup_steps, callback=profile)
     tables = {key: profile.table(key) for key in profile.sums}
