@@ -2,7 +2,8 @@
 # The paper's bimanual evaluation for one or more policies: in-distribution (training ranges),
 # out-of-distribution poses (the paper's evaluation ranges), reorientation with a 0.15 rad goal
 # threshold, and unseen cylinder and sphere objects on the evaluation ranges and in the
-# reorientation (a policy tuned on the box can lose the other shapes unseen); all at once through
+# reorientation (a policy tuned on the box can lose the other shapes unseen); each row one task
+# only (a policy of both tasks then has over 1000 episodes of each); all at once through
 # gpu_evals.sh (1024 envs x 1050 steps: one 20 s episode per env, over 1000 episodes each).
 #
 #   bash benchmarks/bimanual_evals.sh TASK[.LABEL]=CHECKPOINT [TASK[.LABEL]=CHECKPOINT ...]
@@ -22,11 +23,11 @@ SPECS=()
 for PAIR in "$@"; do
   # NAME names the results (NAME_train, ...); a .LABEL after the task tells two checkpoints of one task apart.
   NAME=${PAIR%%=*}; TASK=${NAME%%.*}; CKPT="${PAIR#*=} ${EXTRA:-}"
-  SPECS+=("${NAME}_train $TASK $CKPT"
-          "${NAME}_ood $TASK $CKPT $OOD"
+  SPECS+=("${NAME}_train $TASK $CKPT $P.tasks=[repose]"
+          "${NAME}_ood $TASK $CKPT $OOD $P.tasks=[repose]"
           "${NAME}_reorient015 $TASK $CKPT $P.tasks=[reorient] $P.rot_threshold=0.15"
-          "${NAME}_cylinder_ood $TASK $CKPT $OOD $O.shape=cylinder $O.size=[0.1,0.23]"
-          "${NAME}_sphere_ood $TASK $CKPT $OOD $O.shape=sphere $O.size=[0.1] env.terminations.object_tipped=null"
+          "${NAME}_cylinder_ood $TASK $CKPT $OOD $P.tasks=[repose] $O.shape=cylinder $O.size=[0.1,0.23]"
+          "${NAME}_sphere_ood $TASK $CKPT $OOD $P.tasks=[repose] $O.shape=sphere $O.size=[0.1] env.terminations.object_tipped=null"
           "${NAME}_cylinder_reorient015 $TASK $CKPT $P.tasks=[reorient] $P.rot_threshold=0.15 $O.shape=cylinder $O.size=[0.1,0.23]"
           "${NAME}_sphere_reorient015 $TASK $CKPT $P.tasks=[reorient] $P.rot_threshold=0.15 $O.shape=sphere $O.size=[0.1] env.terminations.object_tipped=null")
 done

@@ -688,6 +688,20 @@ def test_error_axes_split_a_rotation_into_its_axis_components():
     assert torch.allclose(rotation_vector(q), expected, atol=1e-5)
 
 
+def test_error_axes_tracking_gain_per_axis():
+    from repose_error_axes import tracking_gain
+
+    # The box follows half of the x targets, all of y, none of z; steps with weight 0 (box on the
+    # table) follow nothing and must not count.
+    g = torch.Generator().manual_seed(0)
+    target = torch.rand(50, 8, 3, generator=g) - 0.5
+    box = target * torch.tensor([0.5, 1.0, 0.0])
+    weight = (torch.arange(50)[:, None] % 2 == 0).float().expand(50, 8)
+    box = torch.where(weight[..., None] > 0, box, torch.zeros_like(box))
+    assert torch.allclose(tracking_gain(box, target, weight), torch.tensor([0.5, 1.0, 0.0]), atol=1e-6)
+    assert torch.allclose(tracking_gain(box, target, torch.ones(50, 8)), torch.tensor([0.5, 1.0, 0.0]) * 0.5, atol=0.1)
+
+
 def test_reorient_hold_log_records_only_holds_seen_from_start_to_end():
     from reorient_turns import HoldLog, wrap
 
@@ -1064,8 +1078,12 @@ def test_error_axes_put_a_yaw_target_on_the_vertical_axis(tmp_path):
     assert repose_error_axes.main(["--checkpoint", "checkpoints/Humanoid-Bimanual.pt", "--num_envs", "4", "--steps", "100",
                                    "--json", str(out),
                                    "env.commands.object_pose.params.rot_range={roll: [0.0, 0.0], pitch: [0.0, 0.0], yaw: [-0.6, 0.6]}"]) == 0
-    x, y, z = json.loads(out.read_text())["mean_abs_rotvec_xyz"]
+    r = json.loads(out.read_text())
+    x, y, z = r["mean_abs_rotvec_xyz"]
     assert 0.1 < z < 0.6 and max(x, y) < z / 2, (x, y, z)
+    # Yaw-only targets have no x or y component from rest, in the air or not.
+    tx, ty, _ = r["mean_abs_target_rotvec_xyz_in_air"]
+    assert max(tx, ty) < 1e-4 and len(r["tracking_gain_xyz_in_air"]) == 3, r
 
 
 def test_contact_error_axes_measure_plays_contact_location_error(tmp_path):
