@@ -92,7 +92,7 @@ def test_the_progress_shows_each_evaluation_and_names_an_unknown_metric(tmp_path
     assert "note: no metric 'velcity_error_yaw' (did you mean 'velocity_error_xy'?)" in out
 
 
-def test_bad_evaluations_are_named():
+def test_bad_evaluations_are_named(monkeypatch):
     train_env = make_env(small_task(), device="cpu", verbose=False)
     bad_key = small_task(overrides=("agent.evaluations={fwd: {overrides: [env.sim.dtt=0.01]}}",))
     with pytest.raises(ConfigError, match=r"agent\.evaluations\.fwd: unknown config key .*dtt.*did you mean"):
@@ -108,7 +108,16 @@ def test_bad_evaluations_are_named():
                                   "goals_reached_episode_mean, Episode_Termination/base_contact]}}",))
     with pytest.raises(ConfigError, match=r"agent\.evaluations\.fwd: reports 'fall_rate', 'goals_reached_episode_mean', "
                                           r"'Episode_Termination/base_contact', taken over finished episodes, but its 40 "
-                                          r"steps .* set steps >= \d+"):
+                                          r"steps .*\(an episode is 1000 steps\): set steps >= 1000"):
+        build_evaluations(short, train_env)
+    # ... refused from the config, before any evaluation env is built (a bimanual one takes minutes).
+    import contact_explicit.rl.runner as runner
+
+    def no_build(*args, **kwargs):
+        raise AssertionError("the evaluation env was built before its config was checked")
+
+    monkeypatch.setattr(runner, "make_env", no_build)
+    with pytest.raises(ConfigError, match=r"agent\.evaluations\.fwd: reports 'fall_rate'"):
         build_evaluations(short, train_env)
     with pytest.raises(ConfigError, match=r"warmup_steps must be in \[0, steps=10\), got 10"):
         small_task(overrides=("agent.evaluations={fwd: {steps: 10, warmup_steps: 10}}",))

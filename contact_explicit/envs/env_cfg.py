@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 from dataclasses import dataclass, field
 
 from contact_explicit.managers.term_cfg import (
@@ -45,3 +47,8 @@ class EnvCfg:
     """Curriculum rules."""
     log_interval: int = 24
     """Environment steps between episode-statistic reports in ``extras['log']`` (set to the rollout length)."""
+
+    @property
+    def max_episode_length(self) -> int:
+        """Environment steps of a full episode: ``episode_length_s`` over ``sim.dt * sim.decimation``, rounded up."""
+        return int(math.ceil(self.episode_length_s / (self.sim.dt * self.sim.decimation)))

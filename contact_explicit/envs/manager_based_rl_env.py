@@ -8,8 +8,6 @@ environments finished.
 
 from __future__ import annotations
 
-import math
-
 import gymnasium as gym
 import numpy as np
 import torch
@@ -90,7 +88,7 @@ class ManagerBasedRlEnv(VecEnv):
         self.num_envs = cfg.num_envs
         self.device = self.sim.device
         self.step_dt = self.sim.step_dt
-        self.max_episode_length = int(math.ceil(cfg.episode_length_s / self.step_dt))
+        self.max_episode_length = cfg.max_episode_length
         self.episode_length_buf = torch.zeros(self.num_envs, dtype=torch.long, device=self.device)
         self.common_step_counter = 0
         self._all = torch.ones(self.num_envs, dtype=torch.bool, device=self.device)

@@ -121,6 +121,15 @@ def build_evaluations(task: Any, train_env: Any) -> list[PeriodicEvaluation]:
                                   env=to_dict(task.env), agent=to_dict(task.agent))
         except ConfigError as err:
             raise ConfigError(f"{where}: {err}") from None
+        # Every env's first episode has ended (timed out at the latest) only after a full episode;
+        # before that, episode means and shares are those of the episodes cut short, the failures.
+        episode = eval_task.env.max_episode_length
+        per_episode = [key for key in cfg.report if is_episode_metric(key)]
+        if per_episode and cfg.steps < episode:
+            raise ConfigError(f"{where}: reports {', '.join(map(repr, per_episode))}, taken over finished episodes, "
+                              f"but its {cfg.steps} steps end only the episodes cut short (an episode is "
+                              f"{episode} steps): set steps >= {episode} or report "
+                              f"per-step metrics (e.g. object_rot_error_at_goal_end, goal_ends)")
         # Curricula steer training's commands; an evaluation samples the full ranges, as play.py does.
         eval_task.env.curriculum = {}
         # Building an env resets it, which draws random numbers: not from training's stream.
@@ -130,13 +139,5 @@ def build_evaluations(task: Any, train_env: Any) -> list[PeriodicEvaluation]:
         if sizes != trained:
             raise ConfigError(f"{where}: its overrides change the policy's inputs or outputs ({sizes}, "
                               f"training's {trained}); an evaluation can change the world, not the observations")
-        # Every env's first episode has ended (timed out at the latest) only after a full episode;
-        # before that, episode means and shares are those of the episodes cut short, the failures.
-        per_episode = [key for key in cfg.report if is_episode_metric(key)]
-        if per_episode and cfg.steps < env.max_episode_length:
-            raise ConfigError(f"{where}: reports {', '.join(map(repr, per_episode))}, taken over finished episodes, "
-                              f"but its {cfg.steps} steps end only the episodes cut short (an episode is "
-                              f"{env.max_episode_length} steps): set steps >= {env.max_episode_length} or report "
-                              f"per-step metrics (e.g. object_rot_error_at_goal_end, goal_ends)")
         evaluations.append(PeriodicEvaluation(name, cfg, env, task.seed))
     return evaluations
