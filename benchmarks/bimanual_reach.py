@@ -30,6 +30,31 @@ EVAL_RANGES = ["env.commands.object_pose.params.pos_range.x=[0.0,0.2]",
                *(f"env.commands.object_pose.params.rot_range.{a}=[-1.2,1.2]" for a in ("roll", "pitch", "yaw"))]
 
 
+def worse_hand_ik_error(env, cmd, action: str, start_qpos: np.ndarray, pos, quat) -> np.ndarray:
+    """For each object pose (positions (n, 3), orientations (n, 4), world frame): IK (plain MuJoCo,
+    200 iterations) from ``start_qpos`` for each hand's joints of action term ``action`` to the
+    hand's repose contact point on the object at that pose; the worse hand's distance left (m), (n,)."""
+    import mujoco
+    from scripted_lift import arm_chains
+
+    from contact_explicit.sim.kinematics import site_ik
+    from contact_explicit.utils.math import quat_apply
+
+    mjm, chains = env.sim.mj_model, arm_chains(env, action)
+    pos, quat = pos.cpu(), quat.cpu()
+    local = cmd.local_contacts[0].cpu()                       # (num_ee, 3): the repose contacts
+    worst = np.zeros(pos.shape[0])
+    for k in range(pos.shape[0]):
+        points = pos[k] + quat_apply(quat[k].expand(local.shape[0], 4), local)
+        errors = []
+        for e, (site, joints) in enumerate(zip(env.robot.ee_site_ids, chains)):
+            data = mujoco.MjData(mjm)
+            data.qpos[:] = start_qpos
+            errors.append(site_ik(mjm, data, site, joints, points[e].numpy(), iters=200))
+        worst[k] = max(errors)
+    return worst
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--task", default="Humanoid-Bimanual")
@@ -41,15 +66,12 @@ def main(argv=None) -> int:
     p.add_argument("overrides", nargs="*", help="config overrides: key.path=value, or a YAML file of settings (cfg/recipes/)")
     args = p.parse_args(argv)
 
-    import mujoco
     import torch
-    from scripted_lift import arm_chains
 
     from contact_explicit.rl.runner import make_env
-    from contact_explicit.sim.kinematics import site_ik
     from contact_explicit.tasks import load_task
     from contact_explicit.utils.config import ConfigError
-    from contact_explicit.utils.math import quat_angle_error, quat_apply
+    from contact_explicit.utils.math import quat_angle_error
 
     torch.manual_seed(args.seed)
     try:
@@ -64,21 +86,10 @@ def main(argv=None) -> int:
         if name not in terms:
             p.error(f"task '{args.task}' has no {kind} term '{name}'; it has: {', '.join(terms)}")
     env.reset()
-    cmd, mjm = env.command_manager.terms[args.command], env.sim.mj_model
-    chains = arm_chains(env, args.action)
-    start = mujoco.MjData(mjm)
-    start.qpos[:] = env.sim.qpos[0].numpy()
+    cmd = env.command_manager.terms[args.command]
     bank_pos, bank_quat = cmd.target_bank()
     n = min(args.samples, bank_pos.shape[0])
-    worst = np.zeros(n)
-    for k in range(n):
-        points = bank_pos[k] + quat_apply(bank_quat[k].expand(env.robot.num_ee, 4), cmd.local_contacts[0])
-        errors = []
-        for e, (site, joints) in enumerate(zip(env.robot.ee_site_ids, chains)):
-            data = mujoco.MjData(mjm)
-            data.qpos[:] = start.qpos
-            errors.append(site_ik(mjm, data, site, joints, points[e].numpy(), iters=200))
-        worst[k] = max(errors)
+    worst = worse_hand_ik_error(env, cmd, args.action, env.sim.qpos[0].numpy(), bank_pos[:n], bank_quat[:n])
     ranges = "evaluation" if args.eval_ranges else "training"
     print(f"{args.task}, {n} repose targets ({ranges} ranges): both contact points within 1 cm "
           f"{np.mean(worst < 0.01):.0%}, within 3 cm {np.mean(worst < 0.03):.0%}; "

@@ -1231,3 +1231,37 @@ def test_palm_friction_recipe_sets_the_torsional_friction_of_hand_object_contact
     mujoco.mj_forward(m, d)
     held = [c for c in d.contact[:d.ncon] if {c.geom1, c.geom2} == {box, hand}]
     assert held and all(c.friction[0] == pytest.approx(2.0) and c.friction[2] == pytest.approx(0.02) for c in held)
+
+
+def test_reachability_split_by_ik_error_classes():
+    from repose_reachability import split_by_ik
+
+    # Four targets: two within 1 cm, one at 2 cm, one at 10 cm; steps and summed errors by hand.
+    ik = np.array([0.0, 0.005, 0.02, 0.10])
+    sums = np.array([[10.0, 1.0, 2.0], [30.0, 1.0, 4.0], [20.0, 2.0, 2.0], [40.0, 8.0, 4.0]])
+    rows = split_by_ik(ik, sums, np.array([True, False, True, False]))
+    assert [r["targets"] for r in rows] == [2, 1, 1]
+    assert [r["step_share"] for r in rows] == pytest.approx([0.4, 0.2, 0.4])
+    assert [r["pos_error"] for r in rows] == pytest.approx([0.05, 0.1, 0.2])
+    assert [r["rot_error"] for r in rows] == pytest.approx([0.15, 0.1, 0.1])
+    assert [r["reached_share"] for r in rows] == pytest.approx([0.5, 1.0, 0.0])
+
+
+def test_reachability_splits_plays_pose_error_over_targets(tmp_path):
+    import repose_reachability
+
+    # Level targets 5 cm straight up, which the hanging-grip policy reaches within seconds and the
+    # arms reach by IK: every target in the first class, goals reached, and the targets' measured
+    # steps and errors add up to evaluate()'s step-mean errors over the same steps.
+    out = tmp_path / "reach.json"
+    assert repose_reachability.main(["--checkpoint", "checkpoints/Humanoid-Bimanual-hang-gpu-it8357.pt", "--num_envs", "4",
+                                     "--steps", "200", "--json", str(out),
+                                     "cfg/recipes/g1_damped_arms.yaml", "env.commands.object_pose.params.repose_grip=hanging",
+                                     "env.commands.object_pose.params.pos_range={x: [0.0, 0.0], y: [0.0, 0.0], z: [0.05, 0.05]}",
+                                     "env.commands.object_pose.params.rot_range={roll: [0.0, 0.0], pitch: [0.0, 0.0], yaw: [0.0, 0.0]}"]) == 0
+    r = json.loads(out.read_text())
+    first, *rest = r["by_ik_error"]
+    assert first["targets"] > 4 and first["step_share"] == pytest.approx(1.0) and all(c["targets"] == 0 for c in rest), r
+    assert 0.0 < first["reached_share"] < 1.0, first      # goals reached; each env's last target still held
+    assert first["pos_error"] == pytest.approx(r["object_pos_error"], rel=1e-6)
+    assert first["rot_error"] == pytest.approx(r["object_rot_error"], rel=1e-6)

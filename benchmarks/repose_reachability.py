@@ -1,0 +1,131 @@
+"""Are the repose targets a policy stops short of the ones its arms cannot reach?
+
+Rolls a Humanoid-Bimanual policy out on repose only (noise-free, the ranges as configured, play.py's
+evaluator and its measured steps) and records every target an env was given: the measured steps
+spent on it, the pose errors there, and whether it was reached. Then, for each target, IK from the
+default pose (plain MuJoCo, as benchmarks/bimanual_reach.py) for both hands to their repose contact
+points on the box at that pose, and the targets, their steps, errors and goals split by how far the
+worse hand's IK ends from its point. A target the arms cannot reach costs pose error whatever the
+policy does; targets stay until they are reached, so such a target keeps its env for the rest of the
+episode.
+
+    python benchmarks/repose_reachability.py --checkpoint CKPT --num_envs 64 --steps 1050 \\
+        cfg/recipes/g1_damped_arms.yaml cfg/recipes/palm_friction.yaml
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+
+from bimanual_rollout import load_rollout, rollout_parser
+
+#: Upper edges (m) of the IK classes: the worse hand within 1 cm, within 3 cm, and the rest.
+IK_EDGES = (0.01, 0.03)
+
+
+class TargetLog:
+    """Each target an env held, as an :func:`~contact_explicit.rl.evaluate.evaluate` callback: its
+    pose, the measured steps under it, their summed position and rotation errors, and whether it
+    was reached (an env's last targets, still held when the rollout ends, count as not reached)."""
+
+    def __init__(self, env, term_name: str):
+        self.env, self.term = env, env.command_manager.terms[term_name]
+        n, dev = env.num_envs, env.device
+        # The targets held, (num_envs, 3) and (num_envs, 4), from the first step on (evaluate()
+        # resets the env, drawing new ones, after this is made).
+        self.pos: torch.Tensor | None = None
+        self.quat: torch.Tensor | None = None
+        self.sums = torch.zeros(n, 3, dtype=torch.float64, device=dev)          # steps, pos, rot error
+        self.closed: list[tuple[torch.Tensor, ...]] = []
+
+    def _close(self, mask: torch.Tensor, reached: torch.Tensor) -> None:
+        self.closed.append((self.pos[mask].cpu(), self.quat[mask].cpu(), self.sums[mask].cpu(), reached[mask].cpu()))
+        self.sums[mask] = 0.0
+        self.pos[mask], self.quat[mask] = self.term.target_pos[mask], self.term.target_quat[mask]
+
+    def __call__(self, step: int, evaluator) -> None:
+        env, term = self.env, self.term
+        if self.pos is None:
+            self.pos, self.quat = term.target_pos.clone(), term.target_quat.clone()
+        started = env.episode_length_buf == 0
+        reached = (term.goal_reached > 0) & ~started
+        changed = started | reached
+        if changed.any():
+            self._close(changed, reached)
+        if step <= evaluator.warmup_steps:
+            return
+        valid = (env.episode_length_buf >= evaluator.min_episode_steps).to(torch.float64)
+        self.sums += torch.stack([valid, term.pos_error.double() * valid, term.rot_error.double() * valid], dim=1)
+
+    def targets(self) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor, torch.Tensor]:
+        """Every target, the open ones closed as not reached: positions (T, 3), orientations (T, 4),
+        sums (T, 3: measured steps, position and rotation error) and reached (T,)."""
+        closed = [*self.closed, (self.pos.cpu(), self.quat.cpu(), self.sums.cpu(),
+                                 torch.zeros(self.env.num_envs, dtype=torch.bool))]
+        return tuple(torch.cat(parts) for parts in zip(*closed))
+
+
+def split_by_ik(ik_error: np.ndarray, sums: np.ndarray, reached: np.ndarray,
+                edges: tuple[float, ...] = IK_EDGES) -> list[dict]:
+    """Targets in classes of the worse hand's IK error (m), (T,), at ``edges``: per class its share of
+    the targets and of the measured steps (``sums`` (T, 3): steps, summed position and rotation
+    errors), its step-mean errors and the share of its targets reached (``reached`` (T,))."""
+    bounds = (0.0, *edges, np.inf)
+    cls = np.digitize(ik_error, edges)                 # 0: below edges[0], ...
+    total_steps = max(sums[:, 0].sum(), 1.0)
+    rows = []
+    for c in range(len(bounds) - 1):
+        m = cls == c
+        steps = sums[m, 0].sum()
+        rows.append({"ik_from": bounds[c], "ik_to": bounds[c + 1], "targets": int(m.sum()),
+                     "target_share": float(m.mean()) if len(m) else 0.0, "step_share": float(steps / total_steps),
+                     "pos_error": float(sums[m, 1].sum() / steps) if steps else None,
+                     "rot_error": float(sums[m, 2].sum() / steps) if steps else None,
+                     "reached_share": float(reached[m].mean()) if m.any() else None})
+    return rows
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = rollout_parser(__doc__, num_envs=64, steps=1050)
+    p.add_argument("--warmup_steps", type=int, default=50, help="steps left out first, as play.py (default 50)")
+    args = p.parse_args(argv)
+    if args.steps <= args.warmup_steps:
+        p.error(f"--steps must exceed --warmup_steps ({args.warmup_steps}), got {args.steps}")
+
+    from bimanual_reach import worse_hand_ik_error
+
+    from contact_explicit.rl.evaluate import evaluate
+    from contact_explicit.utils.io import write_json
+
+    loaded = load_rollout(args, "repose")
+    if loaded is None:
+        return 2
+    env, policy = loaded
+    env.reset()
+    start_qpos = env.sim.qpos[0].cpu().numpy().copy()   # the default pose (a copy: qpos is stepped)
+    log = TargetLog(env, "object_pose")
+    metrics = evaluate(env, policy, args.steps, warmup_steps=args.warmup_steps, callback=log)
+    pos, quat, sums, reached = log.targets()
+    measured = sums[:, 0] > 0                            # targets under which a step was measured
+    pos, quat, sums, reached = pos[measured], quat[measured], sums[measured].numpy(), reached[measured].numpy()
+    ik = worse_hand_ik_error(env, env.command_manager.terms["object_pose"], "arms", start_qpos, pos, quat)
+    rows = split_by_ik(ik, sums, reached)
+    print(f"{len(ik)} targets with measured steps; by the worse hand's IK error from the default pose:")
+    print("  IK error (m)   targets  share  steps  pos (m)  rot (rad)  reached")
+    for r in rows:
+        fmt = lambda v, f: "-" if v is None else format(v, f)   # noqa: E731
+        print(f"  {r['ik_from']:.2f}-{r['ik_to']:<6.2f}  {r['targets']:7d}  {r['target_share']:5.2f}  {r['step_share']:5.2f}"
+              f"  {fmt(r['pos_error'], '7.3f')}  {fmt(r['rot_error'], '9.3f')}  {fmt(r['reached_share'], '7.2f')}")
+    print(f"all measured steps: {metrics['object_pos_error']:.4f} m, {metrics['object_rot_error']:.4f} rad")
+    if args.json:
+        write_json(args.json, {"checkpoint": str(args.checkpoint), "num_envs": args.num_envs, "steps": args.steps,
+                               "overrides": args.overrides, "object_pos_error": metrics["object_pos_error"],
+                               "object_rot_error": metrics["object_rot_error"], "by_ik_error": rows,
+                               "ik_error_quantiles": dict(zip(("q10", "q50", "q90"),
+                                                              np.quantile(ik, [0.1, 0.5, 0.9]).tolist()))})
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
