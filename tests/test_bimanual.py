@@ -1265,3 +1265,19 @@ def test_reachability_splits_plays_pose_error_over_targets(tmp_path):
     assert 0.0 < first["reached_share"] < 1.0, first      # goals reached; each env's last target still held
     assert first["pos_error"] == pytest.approx(r["object_pos_error"], rel=1e-6)
     assert first["rot_error"] == pytest.approx(r["object_rot_error"], rel=1e-6)
+
+
+def test_hand_sag_finds_the_held_box_below_the_arms_targets(tmp_path):
+    import hand_sag
+
+    # Box squeezed between the hands 5 cm up from the first step. Gravity compensation holds the
+    # arms' own weight, not the box's, so on the soft arm PD the hands settle below where the
+    # joint targets would put rigid arms: the targets' midpoint is above the hands'.
+    out = tmp_path / "sag.json"
+    assert hand_sag.main(["--checkpoint", "checkpoints/Humanoid-Bimanual-palm-fixed-gpu-it8746.pt", "--num_envs", "2",
+                          "--steps", "100", "--every", "10", "--json", str(out),
+                          "cfg/recipes/g1_damped_arms.yaml", "cfg/recipes/palm_friction.yaml",
+                          "env.events.hands_on_object.params.fraction=1.0"]) == 0
+    r = json.loads(out.read_text())
+    assert r["samples"] > 0 and r["targets_minus_hands_xyz_m"][2] > 0.01, r
+    assert 0.0 < r["hands_distance_m"] < 0.5 and len(r["hands_gain_xyz"]) == 3, r

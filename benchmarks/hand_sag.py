@@ -1,0 +1,108 @@
+"""Does a held box stop short of its target because the hands sag, or because the policy asks short?
+
+Rolls a Humanoid-Bimanual policy out on repose only (noise-free, the ranges as configured) and, at
+sampled steps with the box in the air, compares three points per env: where the box's grip should
+be (the midpoint of the two repose contact points on the box at its target pose), where the hands
+are (the midpoint of the hand sites), and where the policy's joint targets would put the hands on
+rigid arms (forward kinematics of the action term's targets, plain MuJoCo). The soft arm PD
+(kp ~ 14 N m/rad) holds the arms' own weight through gravity compensation but not the box's, so the
+hands settle below and inside their targets; if the targets' midpoint reaches the target grip where
+the hands' does not, the shortfall is the arms' compliance, not the policy's choice. Per point: the
+mean distance from the target grip, and the least-squares gain of its offset from the rest grip on
+the target grip's offset, per world axis (1: follows, 0: ignores).
+
+    python benchmarks/hand_sag.py --checkpoint CKPT --num_envs 32 --steps 500 \\
+        cfg/recipes/g1_damped_arms.yaml cfg/recipes/palm_friction.yaml
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+
+from bimanual_rollout import load_rollout, rollout_parser
+
+WARMUP_STEPS = 50
+
+
+def gains(offset: np.ndarray, target: np.ndarray) -> list[float]:
+    """Per-axis least-squares gain through the origin of ``offset`` on ``target`` (n, 3): 3 floats."""
+    from repose_error_axes import tracking_gain
+
+    o, t = torch.as_tensor(offset)[None], torch.as_tensor(target)[None]
+    return tracking_gain(o, t, torch.ones(o.shape[:2], dtype=o.dtype)).tolist()
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = rollout_parser(__doc__, num_envs=32, steps=500)
+    p.add_argument("--every", type=int, default=5, help="sample every this many env steps (default 5)")
+    args = p.parse_args(argv)
+    if args.steps <= WARMUP_STEPS:
+        p.error(f"--steps must exceed the {WARMUP_STEPS} warm-up steps, got {args.steps}")
+    if args.every < 1:
+        p.error(f"--every must be at least 1, got {args.every}")
+
+    import mujoco
+
+    from contact_explicit.utils.io import write_json
+    from contact_explicit.utils.math import quat_apply
+
+    loaded = load_rollout(args, "repose")
+    if loaded is None:
+        return 2
+    env, policy = loaded
+    obj, cmd = env.objects["object"], env.command_manager.terms["object_pose"]
+    arms = env.action_manager.terms["arms"]
+    mjm, sites = env.sim.mj_model, env.robot.ee_site_ids
+    arm_qpos = mjm.jnt_qposadr[[env.robot.mj_joint_ids[j] for j in arms.joint_ids]]
+    local = cmd.local_contacts[0]                                     # (num_ee, 3): repose contacts
+    rest_grip = (obj.default_pos + quat_apply(obj.default_quat.expand(local.shape[0], 4), local)).mean(0).cpu().numpy()
+    data = mujoco.MjData(mjm)
+    grip, hands, asked = [], [], []                                   # (3,) per sample
+    obs = env.reset()
+    policy.reset()
+    with torch.inference_mode():
+        for t in range(args.steps):
+            obs, _, dones, _ = env.step(policy(obs))
+            policy.reset(dones)
+            if t < WARMUP_STEPS or t % args.every:
+                continue
+            held = (~obj.supported).nonzero().flatten().tolist()
+            n_ee = local.shape[0]
+            points = cmd.target_pos[:, None] + quat_apply(cmd.target_quat[:, None].expand(-1, n_ee, 4),
+                                                          local.expand(env.num_envs, -1, -1))   # (num_envs, num_ee, 3)
+            qpos, targets = env.sim.qpos.cpu().numpy(), arms.target.cpu().numpy()
+            for i in held:
+                grip.append(points[i].mean(0).cpu().numpy())
+                for q, out in ((qpos[i], hands), (None, asked)):
+                    data.qpos[:] = qpos[i]
+                    if q is None:
+                        data.qpos[arm_qpos] = targets[i]
+                    mujoco.mj_kinematics(mjm, data)
+                    out.append(data.site_xpos[sites].mean(0).copy())
+    if not grip:
+        print("the box was never in the air at a sampled step: nothing to compare")
+        return 1
+    grip, hands, asked = np.stack(grip), np.stack(hands), np.stack(asked)
+    target_offset = grip - rest_grip
+    result = {"checkpoint": str(args.checkpoint), "num_envs": args.num_envs, "steps": args.steps,
+              "overrides": args.overrides, "samples": len(grip),
+              "hands_distance_m": float(np.linalg.norm(hands - grip, axis=1).mean()),
+              "targets_distance_m": float(np.linalg.norm(asked - grip, axis=1).mean()),
+              "targets_minus_hands_xyz_m": (asked - hands).mean(axis=0).tolist(),
+              "hands_gain_xyz": gains(hands - rest_grip, target_offset),
+              "targets_gain_xyz": gains(asked - rest_grip, target_offset),
+              "target_grip_mean_abs_offset_xyz_m": np.abs(target_offset).mean(axis=0).tolist()}
+    fmt = "{:.3f} / {:.3f} / {:.3f}".format
+    print(f"{len(grip)} samples with the box in the air; the target grip's mean |offset| from rest "
+          f"{fmt(*result['target_grip_mean_abs_offset_xyz_m'])} m (world x / y / z)")
+    print(f"hands' midpoint:   {result['hands_distance_m']:.3f} m from the target grip, gains {fmt(*result['hands_gain_xyz'])}")
+    print(f"targets' midpoint: {result['targets_distance_m']:.3f} m from the target grip, gains {fmt(*result['targets_gain_xyz'])}; "
+          f"targets minus hands {fmt(*result['targets_minus_hands_xyz_m'])} m")
+    if args.json:
+        write_json(args.json, result)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
