@@ -8,7 +8,7 @@ import pytest
 import torch
 
 from contact_explicit.rl.runner import make_env
-from contact_explicit.sim.gravity import GravityTorque
+from contact_explicit.sim.gravity import GravityTorque, PayloadTorque
 from contact_explicit.sim.kinematics import gravity_held_targets
 from contact_explicit.utils.config import ConfigError
 from tests.conftest import small_task
@@ -97,3 +97,71 @@ def test_motor_torques_include_the_feedforward():
     motor = env.robot.joint_torque[:, [env.robot.actuated_joints.index(j) for j in term.joint_ids]]
     assert gravity.abs().max() > 2.0
     torch.testing.assert_close(motor, gravity, atol=0.05, rtol=0.05)
+
+
+def test_payload_torques_are_the_jacobian_transpose_of_the_shared_weight():
+    # Per world a different arm pose, object mass and set of holding hands: both, the left only,
+    # none. Ground truth: plain MuJoCo's site Jacobians times each holding hand's share of m g.
+    env = _env()
+    sim, mjm = env.sim, env.sim.mj_model
+    term = env.action_manager.terms["arms"]
+    ids = [env.robot.mj_joint_ids[j] for j in term.joint_ids]
+    body = int(mjm.geom_bodyid[env.objects["object"].geom_id])
+    payload = PayloadTorque(sim, ids, env.robot.ee_site_ids, body)
+    gen = torch.Generator().manual_seed(2)
+    sim.model_fields["body_mass"][:, body] = torch.tensor([0.6, 1.5, 0.9])
+    qpos = sim.qpos.clone()
+    for j in ids:
+        qpos[:, mjm.jnt_qposadr[j]] += 0.5 * torch.randn(3, generator=gen)
+    sim.qpos.copy_(qpos)
+    sim.forward()
+    holding = torch.tensor([[True, True], [True, False], [False, False]])
+    tau = payload(holding).numpy()
+    dofs = mjm.jnt_dofadr[ids]
+    for w in range(3):
+        data = mujoco.MjData(mjm)
+        data.qpos[:] = qpos[w].numpy()
+        mujoco.mj_kinematics(mjm, data)
+        mujoco.mj_comPos(mjm, data)
+        expected = np.zeros(len(ids))
+        n = int(holding[w].sum())
+        for e, site in enumerate(env.robot.ee_site_ids):
+            if holding[w, e]:
+                jacp = np.zeros((3, mjm.nv))
+                mujoco.mj_jacSite(mjm, data, jacp, None, site)
+                weight = float(sim.model_fields["body_mass"][w, body]) * -mjm.opt.gravity / n
+                expected += jacp[:, dofs].T @ weight
+        if n:
+            assert np.abs(expected).max() > 0.3
+        np.testing.assert_allclose(tau[w], expected, atol=1e-4, rtol=1e-4)
+
+
+def test_payload_needs_gravity_compensation_a_known_object_and_its_contacts():
+    with pytest.raises(ConfigError, match=r"arms\.params\.payload needs gravity_compensation: true"):
+        _env("env.actions.arms.params.payload=object")
+    with pytest.raises(ConfigError, match=r"payload: unknown object 'box'; the scene has: object"):
+        _env("env.actions.arms.params.gravity_compensation=true", "env.actions.arms.params.payload=box")
+    with pytest.raises(ConfigError, match=r"needs scene\.ee_contact_with: object .*got None"):
+        _env("env.actions.arms.params.gravity_compensation=true", "env.actions.arms.params.payload=object",
+             "env.scene.ee_contact_with=null")
+
+
+def test_payload_compensation_keeps_a_held_box_higher():
+    # The box squeezed between the hands 5 cm up, the targets held where the reset put them: the
+    # box's weight pulls the soft arms down unless it is fed forward.
+    def box_height(*overrides) -> float:
+        torch.manual_seed(0)
+        env = make_env(small_task("Humanoid-Bimanual", 2, ("cfg/recipes/g1_damped_arms.yaml",
+                                                           "env.commands.object_pose.params.tasks=[repose]",
+                                                           "env.events.hands_on_object.params.fraction=1.0",
+                                                           *overrides)), device="cpu", verbose=False)
+        env.reset()
+        held = env.action_manager.action.clone()     # the raw actions that keep the reset's targets
+        for _ in range(40):
+            env.step(held)
+        obj = env.objects["object"]
+        assert not obj.supported.any() and env.robot.ee_contact.all()
+        return float(obj.pos_w[:, 2].mean())
+
+    plain, carried = box_height(), box_height("env.actions.arms.params.payload=object")
+    assert carried > plain + 0.01, (plain, carried)

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import torch
 
 from contact_explicit.managers.action_manager import ActionTerm
-from contact_explicit.sim.gravity import GravityTorque
+from contact_explicit.sim.gravity import GravityTorque, PayloadTorque
 from contact_explicit.utils.batched import masked_assign_
 from contact_explicit.utils.config import ConfigError
 
@@ -22,7 +22,9 @@ class JointPositionAction(ActionTerm):
     links beyond them up (:class:`~contact_explicit.sim.gravity.GravityTorque`, updated every env
     step): PD plus gravity compensation, as arm controllers run it. Under soft gains the targets
     then say where a joint settles, not where it would sag to, and a hand resting on an object
-    does not lay its arm's weight on it.
+    does not lay its arm's weight on it. With ``payload`` naming a scene object, the hands holding
+    that object off its support also get its weight's share fed forward
+    (:class:`~contact_explicit.sim.gravity.PayloadTorque`): a controller that knows its load.
     """
 
     @dataclass
@@ -39,6 +41,9 @@ class JointPositionAction(ActionTerm):
         """Clip raw actions to [-clip, clip] before scaling."""
         gravity_compensation: bool = False
         """Feed the joints' gravity torques forward (clamped to their effort limits)."""
+        payload: str | None = None
+        """With ``gravity_compensation``: a scene object whose weight the end-effectors touching it
+        share while it is off its support (``scene.ee_contact_with`` must name it); None: none."""
 
     def __init__(self, env, cfg, name=""):
         super().__init__(env, cfg, name)
@@ -65,6 +70,20 @@ class JointPositionAction(ActionTerm):
             self._gravity = GravityTorque(env.sim, ids)
             self._dof_idx = torch.tensor([int(mjm.jnt_dofadr[i]) for i in ids], dtype=torch.long, device=self.device)
             self._effort = robot.effort_limits[[robot.actuated_joints.index(j) for j in joints]]
+        self._payload = None
+        if p.payload is not None:
+            if not p.gravity_compensation:
+                raise ConfigError(f"{name}.params.payload needs gravity_compensation: true")
+            if p.payload not in env.objects:
+                raise ConfigError(f"{name}.params.payload: unknown object '{p.payload}'; the scene has: "
+                                  f"{', '.join(env.objects) or 'none'}")
+            if env.cfg.scene.ee_contact_with != p.payload:
+                raise ConfigError(f"{name}.params.payload '{p.payload}' needs scene.ee_contact_with: {p.payload} "
+                                  f"(the end-effectors' contacts tell who holds it), got {env.cfg.scene.ee_contact_with!r}")
+            self._object = env.objects[p.payload]
+            mjm = env.sim.mj_model
+            self._payload = PayloadTorque(env.sim, [robot.mj_joint_ids[j] for j in joints], robot.ee_site_ids,
+                                          int(mjm.geom_bodyid[self._object.geom_id]))
 
     def process(self, actions: torch.Tensor) -> None:
         p = self.params
@@ -80,7 +99,10 @@ class JointPositionAction(ActionTerm):
         self.env.sim.ctrl_target[:, self._ctrl_idx] = self.target
         if self._gravity is not None:
             # Held for the decimation's physics steps: the arms move little in 20 ms.
-            self.env.sim.qfrc_applied[:, self._dof_idx] = torch.clamp(self._gravity(), -self._effort, self._effort)
+            torque = self._gravity()
+            if self._payload is not None:
+                torque = torque + self._payload(self.env.robot.ee_contact & ~self._object.supported[:, None])
+            self.env.sim.qfrc_applied[:, self._dof_idx] = torch.clamp(torque, -self._effort, self._effort)
 
     def reset(self, env_mask: torch.Tensor) -> None:
         masked_assign_(self.target, env_mask[:, None], self.offset)   # the manager zeroes the raw actions

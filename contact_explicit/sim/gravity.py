@@ -57,3 +57,54 @@ class GravityTorque:
         moment = torch.linalg.cross(com[:, None] - anchor, force[:, None])        # (num_envs, num_joints, num_bodies, 3)
         per_body = torch.where(self._hinge, moment, force[:, None]) * axis
         return (per_body.sum(dim=-1) * self._beyond).sum(dim=-1)
+
+
+class PayloadTorque:
+    """The torque (or force) each of ``joints`` needs to hold up a carried object's weight, shared
+    equally among the end-effectors that hold it: the object's weight m g, split n ways, taken as
+    an upward force at each holding end-effector's site, through the joints it lies beyond,
+    tau_j = sum_e axis_j . ((p_e - anchor_j) x F_e) (hinge) or axis_j . F_e (slide), i.e. J_e^T F_e.
+    What an arm controller that knows its load feeds forward; :class:`GravityTorque` leaves it out.
+    """
+
+    def __init__(self, sim: Simulation, joints: list[int], ee_sites: list[int], object_body: int):
+        """``joints``: MuJoCo joint ids, hinge or slide; ``ee_sites``: MuJoCo site ids of the
+        end-effectors; ``object_body``: the carried object's MuJoCo body id."""
+        mjm = sim.mj_model
+        kinds = {int(mujoco.mjtJoint.mjJNT_HINGE): True, int(mujoco.mjtJoint.mjJNT_SLIDE): False}
+        bad = [mjm.joint(j).name for j in joints if int(mjm.jnt_type[j]) not in kinds]
+        if bad:
+            raise ConfigError(f"payload torques need hinge or slide joints; not: {', '.join(bad)}")
+        self.sim = sim
+        # Whether each end-effector's site lies beyond each joint (on a body of its subtree).
+        beyond = torch.zeros(len(joints), len(ee_sites))
+        for row, j in enumerate(joints):
+            root = int(mjm.jnt_bodyid[j])
+            for col, s in enumerate(ee_sites):
+                b = int(mjm.site_bodyid[s])
+                while b > root:
+                    b = int(mjm.body_parentid[b])
+                beyond[row, col] = float(b == root)
+        device = sim.device
+        self._joints = torch.tensor(joints, dtype=torch.long, device=device)
+        self._sites = torch.tensor(ee_sites, dtype=torch.long, device=device)
+        self._beyond = beyond.to(device)                                   # (num_joints, num_ee)
+        self._hinge = torch.tensor([kinds[int(mjm.jnt_type[j])] for j in joints], device=device)[None, :, None, None]
+        self._lift = -torch.tensor(mjm.opt.gravity, dtype=torch.float32, device=device)   # (3,) per kg
+        self._body = object_body
+        masses = sim.model_fields.get("body_mass")
+        self._mass = masses if masses is not None else torch.tensor(mjm.body_mass, dtype=torch.float32, device=device)[None]
+        """Body masses, (num_envs or 1, nbody): a view of the batched field when randomised."""
+
+    def __call__(self, holding: torch.Tensor) -> torch.Tensor:
+        """Holding torques, (num_envs, num_joints), for ``holding`` (num_envs, num_ee) bool: the
+        end-effectors that share the weight (none: no torque)."""
+        sim = self.sim
+        share = holding.float() / holding.sum(dim=1, keepdim=True).clamp_min(1)      # (num_envs, num_ee)
+        force = (self._mass[:, self._body, None] * share)[..., None] * self._lift     # (num_envs, num_ee, 3)
+        site = sim.site_xpos[:, self._sites]                                          # (num_envs, num_ee, 3)
+        anchor = sim.xanchor[:, self._joints, None]                                   # (num_envs, num_joints, 1, 3)
+        axis = sim.xaxis[:, self._joints, None]
+        moment = torch.linalg.cross(site[:, None] - anchor, force[:, None].expand_as(site[:, None] - anchor))
+        per_ee = torch.where(self._hinge, moment, force[:, None]) * axis            # (num_envs, num_joints, num_ee, 3)
+        return (per_ee.sum(dim=-1) * self._beyond).sum(dim=-1)
