@@ -163,5 +163,5 @@ def test_payload_compensation_keeps_a_held_box_higher():
         assert not obj.supported.any() and env.robot.ee_contact.all()
         return float(obj.pos_w[:, 2].mean())
 
-    plain, carried = box_height(), box_height("env.actions.arms.params.payload=object")
+    plain, carried = box_height(), box_height("cfg/recipes/payload_compensation.yaml")
     assert carried > plain + 0.01, (plain, carried)
