@@ -5,8 +5,8 @@ sampled steps with the box in the air, compares three points per env: where the 
 be (the midpoint of the two repose contact points on the box at its target pose), where the hands
 are (the midpoint of the hand sites), and where the policy's joint targets would put the hands on
 rigid arms (forward kinematics of the action term's targets, plain MuJoCo). The soft arm PD
-(kp ~ 14 N m/rad) holds the arms' own weight through gravity compensation but not the box's, so the
-hands settle below and inside their targets; if the targets' midpoint reaches the target grip where
+(kp ~ 14 N m/rad) holds the arms' own weight through gravity compensation but not the box's (unless
+``env.actions.arms.params.payload`` names it), so the hands settle below and inside their targets; if the targets' midpoint reaches the target grip where
 the hands' does not, the shortfall is the arms' compliance, not the policy's choice. Per point: the
 mean distance from the target grip, and the least-squares gain of its offset from the rest grip on
 the target grip's offset, per world axis (1: follows, 0: ignores).
