@@ -16,17 +16,12 @@ from __future__ import annotations
 
 import torch
 
-from bimanual_rollout import load_rollout, rollout_parser
-
-WARMUP_STEPS = 50
-
+from bimanual_rollout import load_rollout, parse_rollout_args, rollout_parser
 
 def main(argv: list[str] | None = None) -> int:
     p = rollout_parser(__doc__, num_envs=64, steps=500)
     p.add_argument("--tasks", default="repose", choices=("repose", "reorient"), help="which bimanual task (default repose)")
-    args = p.parse_args(argv)
-    if args.steps <= WARMUP_STEPS:
-        p.error(f"--steps must exceed the {WARMUP_STEPS} warm-up steps, got {args.steps}")
+    args = parse_rollout_args(p, argv)
 
     from contact_explicit.utils.io import write_json
     from contact_explicit.utils.math import quat_apply_inverse
@@ -50,7 +45,7 @@ def main(argv: list[str] | None = None) -> int:
             wanted, location = cmd.indicator.clone(), cmd.location.clone()
             obs, _, dones, _ = env.step(policy(obs))
             policy.reset(dones)
-            if t < WARMUP_STEPS:
+            if t < args.warmup_steps:
                 continue
             q = obj.quat_w[:, None, :].expand(-1, num_ee, -1)
             offset = quat_apply_inverse(q, robot.ee_pos_w - location)    # (num_envs, num_ee, 3), object frame
@@ -64,7 +59,7 @@ def main(argv: list[str] | None = None) -> int:
     result = {"checkpoint": str(args.checkpoint), "task": args.tasks, "num_envs": args.num_envs, "steps": args.steps,
               "overrides": args.overrides, "hands": {}}
     fmt = "{:+.3f} / {:+.3f} / {:+.3f}".format
-    steps = (args.steps - WARMUP_STEPS) * args.num_envs
+    steps = (args.steps - args.warmup_steps) * args.num_envs
     for i, name in enumerate(robot.ee_names):
         result["hands"][name] = {"held_share": float(count[i]) / steps, "mean_xyz": mean[i].tolist(),
                                  "rms_xyz": rms[i].tolist(), "mean_distance": float(mean_dist[i])}

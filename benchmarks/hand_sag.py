@@ -20,10 +20,7 @@ from __future__ import annotations
 import numpy as np
 import torch
 
-from bimanual_rollout import load_rollout, rollout_parser
-
-WARMUP_STEPS = 50
-
+from bimanual_rollout import load_rollout, parse_rollout_args, rollout_parser
 
 def gains(offset: np.ndarray, target: np.ndarray) -> list[float]:
     """Per-axis least-squares gain through the origin of ``offset`` on ``target`` (n, 3): 3 floats."""
@@ -36,9 +33,7 @@ def gains(offset: np.ndarray, target: np.ndarray) -> list[float]:
 def main(argv: list[str] | None = None) -> int:
     p = rollout_parser(__doc__, num_envs=32, steps=500)
     p.add_argument("--every", type=int, default=5, help="sample every this many env steps (default 5)")
-    args = p.parse_args(argv)
-    if args.steps <= WARMUP_STEPS:
-        p.error(f"--steps must exceed the {WARMUP_STEPS} warm-up steps, got {args.steps}")
+    args = parse_rollout_args(p, argv)
     if args.every < 1:
         p.error(f"--every must be at least 1, got {args.every}")
 
@@ -65,7 +60,7 @@ def main(argv: list[str] | None = None) -> int:
         for t in range(args.steps):
             obs, _, dones, _ = env.step(policy(obs))
             policy.reset(dones)
-            if t < WARMUP_STEPS or t % args.every:
+            if t < args.warmup_steps or t % args.every:
                 continue
             held = (~obj.supported).nonzero().flatten().tolist()
             n_ee = local.shape[0]

@@ -20,10 +20,7 @@ from __future__ import annotations
 
 import torch
 
-from bimanual_rollout import load_rollout, rollout_parser
-
-WARMUP_STEPS = 50
-
+from bimanual_rollout import load_rollout, parse_rollout_args, rollout_parser
 
 def rotation_vector(q: torch.Tensor) -> torch.Tensor:
     """Axis times angle (rad) of unit quaternions ``q`` (..., 4), w first, angle in [0, pi]."""
@@ -43,9 +40,7 @@ def tracking_gain(box: torch.Tensor, target: torch.Tensor, weight: torch.Tensor)
 
 def main(argv: list[str] | None = None) -> int:
     p = rollout_parser(__doc__, num_envs=32, steps=500)
-    args = p.parse_args(argv)
-    if args.steps <= WARMUP_STEPS:
-        p.error(f"--steps must exceed the {WARMUP_STEPS} warm-up steps, got {args.steps}")
+    args = parse_rollout_args(p, argv)
 
     from contact_explicit.utils.io import write_json
     from contact_explicit.utils.math import quat_conjugate, quat_mul
@@ -68,7 +63,7 @@ def main(argv: list[str] | None = None) -> int:
         for t in range(args.steps):
             obs, _, dones, _ = env.step(policy(obs))
             policy.reset(dones)
-            if t < WARMUP_STEPS:
+            if t < args.warmup_steps:
                 continue
             # Target to box, in the box's frame: q_box = q_target * q_err.
             err = rotation_vector(quat_mul(quat_conjugate(cmd.target_quat), obj.quat_w)).abs()   # (num_envs, 3)
@@ -81,7 +76,7 @@ def main(argv: list[str] | None = None) -> int:
             target_dp.append(cmd.target_pos - obj.default_pos)
             box_dp.append(obj.pos_w - obj.default_pos)
             air.append(up)
-    n = (args.steps - WARMUP_STEPS) * args.num_envs    # env steps measured
+    n = (args.steps - args.warmup_steps) * args.num_envs    # env steps measured
     mean_all = (total / n).tolist()
     mean_air = (total_air / steps_air.clamp_min(1.0)).tolist()
     mean_table = ((total - total_air) / (n - steps_air).clamp_min(1.0)).tolist()

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import torch
 
-from bimanual_rollout import load_rollout, rollout_parser
+from bimanual_rollout import load_rollout, parse_rollout_args, rollout_parser
 
 #: Goal bins: 0 .. MAX_GOAL_BIN - 1, the last one holding every later goal too.
 MAX_GOAL_BIN = 6
@@ -81,11 +81,8 @@ class ReposeProfile:
 
 def main(argv: list[str] | None = None) -> int:
     p = rollout_parser(__doc__, num_envs=64, steps=1050)
-    p.add_argument("--warmup_steps", type=int, default=50, help="steps left out first, as play.py (default 50)")
     p.add_argument("--seconds_bins", type=int, default=12, help="1 s bins of the time splits, the last open (default 12)")
-    args = p.parse_args(argv)
-    if args.steps <= args.warmup_steps:
-        p.error(f"--steps must exceed --warmup_steps ({args.warmup_steps}), got {args.steps}")
+    args = parse_rollout_args(p, argv)
     if args.seconds_bins < 1:
         p.error(f"--seconds_bins must be at least 1, got {args.seconds_bins}")
 

@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 import torch
 
-from bimanual_rollout import load_rollout, rollout_parser
+from bimanual_rollout import load_rollout, parse_rollout_args, rollout_parser
 
 #: Upper edges (m) of the IK classes: the worse hand within 1 cm, within 3 cm, and the rest.
 IK_EDGES = (0.01, 0.03)
@@ -88,10 +88,7 @@ def split_by_ik(ik_error: np.ndarray, sums: np.ndarray, reached: np.ndarray,
 
 def main(argv: list[str] | None = None) -> int:
     p = rollout_parser(__doc__, num_envs=64, steps=1050)
-    p.add_argument("--warmup_steps", type=int, default=50, help="steps left out first, as play.py (default 50)")
-    args = p.parse_args(argv)
-    if args.steps <= args.warmup_steps:
-        p.error(f"--steps must exceed --warmup_steps ({args.warmup_steps}), got {args.steps}")
+    args = parse_rollout_args(p, argv)
 
     from bimanual_reach import worse_hand_ik_error
 

@@ -688,6 +688,16 @@ def test_error_axes_split_a_rotation_into_its_axis_components():
     assert torch.allclose(rotation_vector(q), expected, atol=1e-5)
 
 
+def test_rollout_analyses_refuse_a_rollout_no_longer_than_its_warm_up(capsys):
+    import hand_sag
+    import repose_error_axes
+
+    for script in (repose_error_axes, hand_sag):
+        with pytest.raises(SystemExit):
+            script.main(["--checkpoint", "checkpoints/Humanoid-Bimanual.pt", "--steps", "40"])
+        assert "--warmup_steps must be in [0, --steps=40), got 50" in capsys.readouterr().err
+
+
 def test_error_axes_tracking_gain_per_axis():
     from repose_error_axes import tracking_gain
 

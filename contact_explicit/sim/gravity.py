@@ -10,6 +10,16 @@ from contact_explicit.sim.simulation import Simulation
 from contact_explicit.utils.config import ConfigError
 
 
+def _hinge_mask(mjm: mujoco.MjModel, joints: list[int], what: str) -> torch.Tensor:
+    """Whether each of ``joints`` is a hinge (True) or a slide (False), (num_joints,) bool; any
+    other kind raises :class:`ConfigError` naming ``what`` needs them."""
+    kinds = {int(mujoco.mjtJoint.mjJNT_HINGE): True, int(mujoco.mjtJoint.mjJNT_SLIDE): False}
+    bad = [mjm.joint(j).name for j in joints if int(mjm.jnt_type[j]) not in kinds]
+    if bad:
+        raise ConfigError(f"{what} need hinge or slide joints; not: {', '.join(bad)}")
+    return torch.tensor([kinds[int(mjm.jnt_type[j])] for j in joints])
+
+
 class GravityTorque:
     """The torque (or force, for a slide joint) each of ``joints`` needs to hold the bodies beyond
     it against gravity: the gravity part of MuJoCo's ``qfrc_bias`` on those joints, i.e. its value
@@ -22,10 +32,7 @@ class GravityTorque:
     def __init__(self, sim: Simulation, joints: list[int]):
         """``joints``: MuJoCo joint ids, hinge or slide."""
         mjm = sim.mj_model
-        kinds = {int(mujoco.mjtJoint.mjJNT_HINGE): True, int(mujoco.mjtJoint.mjJNT_SLIDE): False}
-        bad = [mjm.joint(j).name for j in joints if int(mjm.jnt_type[j]) not in kinds]
-        if bad:
-            raise ConfigError(f"gravity torques need hinge or slide joints; not: {', '.join(bad)}")
+        hinge = _hinge_mask(mjm, joints, "gravity torques")
         self.sim = sim
         # Bodies beyond each joint: its own body and every descendant of it.
         beyond = torch.zeros(len(joints), mjm.nbody, dtype=torch.bool)
@@ -41,7 +48,7 @@ class GravityTorque:
         self._joints = torch.tensor(joints, dtype=torch.long, device=device)
         self._bodies = used.to(device)
         self._beyond = beyond[:, used].float().to(device)                 # (num_joints, num_bodies)
-        self._hinge = torch.tensor([kinds[int(mjm.jnt_type[j])] for j in joints], device=device)[None, :, None, None]
+        self._hinge = hinge.to(device)[None, :, None, None]
         self._lift = -torch.tensor(mjm.opt.gravity, dtype=torch.float32, device=device)   # (3,) per kg
         masses = sim.model_fields.get("body_mass")
         self._mass = masses if masses is not None else torch.tensor(mjm.body_mass, dtype=torch.float32, device=device)[None]
@@ -71,10 +78,7 @@ class PayloadTorque:
         """``joints``: MuJoCo joint ids, hinge or slide; ``ee_sites``: MuJoCo site ids of the
         end-effectors; ``object_body``: the carried object's MuJoCo body id."""
         mjm = sim.mj_model
-        kinds = {int(mujoco.mjtJoint.mjJNT_HINGE): True, int(mujoco.mjtJoint.mjJNT_SLIDE): False}
-        bad = [mjm.joint(j).name for j in joints if int(mjm.jnt_type[j]) not in kinds]
-        if bad:
-            raise ConfigError(f"payload torques need hinge or slide joints; not: {', '.join(bad)}")
+        hinge = _hinge_mask(mjm, joints, "payload torques")
         self.sim = sim
         # Whether each end-effector's site lies beyond each joint (on a body of its subtree).
         beyond = torch.zeros(len(joints), len(ee_sites))
@@ -89,7 +93,7 @@ class PayloadTorque:
         self._joints = torch.tensor(joints, dtype=torch.long, device=device)
         self._sites = torch.tensor(ee_sites, dtype=torch.long, device=device)
         self._beyond = beyond.to(device)                                   # (num_joints, num_ee)
-        self._hinge = torch.tensor([kinds[int(mjm.jnt_type[j])] for j in joints], device=device)[None, :, None, None]
+        self._hinge = hinge.to(device)[None, :, None, None]
         self._lift = -torch.tensor(mjm.opt.gravity, dtype=torch.float32, device=device)   # (3,) per kg
         self._body = object_body
         masses = sim.model_fields.get("body_mass")
