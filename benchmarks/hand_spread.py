@@ -57,15 +57,16 @@ def main(argv: list[str] | None = None) -> int:
     args = p.parse_args(argv)
 
     from contact_explicit.mdp import ee_downward_force
-    from contact_explicit.rl.runner import load_policy, make_env
-    from contact_explicit.tasks import load_task
+    from contact_explicit.rl.runner import load_for_rollout
+    from contact_explicit.utils.config import ConfigError
     from contact_explicit.utils.io import write_json
 
-    task = load_task(args.task, [f"env.num_envs={args.num_envs}", "env.observations.policy.enable_corruption=false",
-                                 *args.overrides])
-    torch.manual_seed(task.seed if args.seed is None else args.seed)
-    env = make_env(task, device=args.device, verbose=False)
-    _, policy = load_policy(env, task, args.checkpoint)
+    try:
+        _, env, policy = load_for_rollout(args.task, args.overrides, args.checkpoint, args.num_envs, args.device,
+                                          seed=args.seed)
+    except ConfigError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
     robot = env.robot
     obs = env.reset()
     policy.reset()   # no hidden state from the load's dummy step

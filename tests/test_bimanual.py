@@ -1056,6 +1056,13 @@ def test_held_lift_noise_shakes_the_light_scripted_grip_loose(tmp_path):
     assert result["noise"] == 1.0 and result["in_air_share"] < 0.9, result
 
 
+def test_hand_spread_names_a_bad_override(capsys):
+    import hand_spread
+
+    assert hand_spread.main(["--checkpoint", "checkpoints/Humanoid-Bimanual.pt", "env.rewards.hold.wieght=1.0"]) == 2
+    assert "unknown config key" in capsys.readouterr().err
+
+
 def test_hand_spread_quantiles_and_report(tmp_path):
     import hand_spread
 

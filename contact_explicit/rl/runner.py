@@ -307,19 +307,19 @@ def load_policy(env, task, checkpoint: str | os.PathLike | None, trained_for: st
 
 
 def load_for_rollout(task_name: str, overrides, checkpoint, num_envs: int, device: str = "auto",
-                     curricula: bool = True):
+                     curricula: bool = True, seed: int | None = None):
     """The task with ``overrides``, ``num_envs`` envs and noise-free policy observations (its
     curricula removed unless ``curricula``), its env and ``checkpoint``'s deterministic policy, as
     ``(task, env, policy)``: the setup of a script that rolls a trained policy out. Seeded with
-    the task's seed, as play.py is, so that a rollout repeats. A bad task, override or checkpoint
-    raises :class:`ConfigError`."""
+    ``seed``, else the task's seed as play.py is, so that a rollout repeats. A bad task, override or
+    checkpoint raises :class:`ConfigError`."""
     from contact_explicit.tasks import load_task
 
     task = load_task(task_name, [*overrides, f"env.num_envs={num_envs}",
                                  "env.observations.policy.enable_corruption=false"])
     if not curricula:
         task.env.curriculum = {}
-    torch.manual_seed(task.seed)
+    torch.manual_seed(task.seed if seed is None else seed)
     env = make_env(task, device=device, verbose=False)
     _, policy = load_policy(env, task, checkpoint)
     return task, env, policy
