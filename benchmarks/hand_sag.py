@@ -5,11 +5,12 @@ sampled steps with the box in the air, compares three points per env: where the 
 be (the midpoint of the two repose contact points on the box at its target pose), where the hands
 are (the midpoint of the hand sites), and where the policy's joint targets would put the hands on
 rigid arms (forward kinematics of the action term's targets, plain MuJoCo). The soft arm PD
-(kp ~ 14 N m/rad) holds the arms' own weight through gravity compensation but not the box's (unless
-``env.actions.arms.params.payload`` names it), so the hands settle below and inside their targets; if the targets' midpoint reaches the target grip where
-the hands' does not, the shortfall is the arms' compliance, not the policy's choice. Per point: the
-mean distance from the target grip, and the least-squares gain of its offset from the rest grip on
-the target grip's offset, per world axis (1: follows, 0: ignores).
+(kp ~ 14 N m/rad) holds the arms' own weight through gravity compensation but not the box's
+(unless ``env.actions.arms.params.payload`` names it), so the hands settle below and inside their
+targets; if the targets' midpoint reaches the target grip where the hands' does not, the shortfall
+is the arms' compliance, not the policy's choice. Per point: the
+mean distance from the target grip, and the least-squares gain (with an intercept) of its offset
+from the rest grip on the target grip's offset, per world axis (1: follows, 0: ignores).
 
     python benchmarks/hand_sag.py --checkpoint CKPT --num_envs 32 --steps 500 \\
         cfg/recipes/g1_damped_arms.yaml cfg/recipes/palm_friction.yaml
@@ -23,11 +24,11 @@ import torch
 from bimanual_rollout import load_rollout, parse_rollout_args, rollout_parser
 
 def gains(offset: np.ndarray, target: np.ndarray) -> list[float]:
-    """Per-axis least-squares gain through the origin of ``offset`` on ``target`` (n, 3): 3 floats."""
-    from repose_error_axes import tracking_gain
+    """Per-axis least-squares gain (a line with an intercept) of ``offset`` on ``target`` (n, 3): 3 floats."""
+    from repose_error_axes import axis_fit
 
     o, t = torch.as_tensor(offset)[None], torch.as_tensor(target)[None]
-    return tracking_gain(o, t, torch.ones(o.shape[:2], dtype=o.dtype)).tolist()
+    return axis_fit(o, [t], torch.ones(o.shape[:2]))[1].tolist()
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -8,9 +8,10 @@ component says the grip, not the policy's reach, limits the rotation error. Mean
 over all env steps after the first 50, and split into the steps with the box in the air and those
 with it on the table. Beside it, per axis, how far the box follows its targets: the target's and
 the box's rotations from the rest orientation, as rotation vectors in the rest frame, and the
-least-squares gain of the box's on the target's component (1: tracked, 0: ignored, so the error
-about that axis is about the target's mean |component|); and the same for the position, per world
-axis, on the offsets from the rest position.
+least-squares gain of the box's on the target's component, a line with an intercept (1: tracked,
+0: ignored, so the error about that axis is about the target's mean |component|); and the same for the position, per world
+axis, on the offsets from the rest position; and both fitted on the current and the next target at
+once (a policy leaning towards the target after the one it is on shows a gain on the next).
 
     python benchmarks/repose_error_axes.py --checkpoint CKPT --num_envs 32 --steps 500 \
         env.actions.arms.params.gravity_compensation=true env.scene.robot=g1_arms_damped
@@ -31,11 +32,19 @@ def rotation_vector(q: torch.Tensor) -> torch.Tensor:
     return torch.where(sin_half > 1e-9, xyz / sin_half.clamp_min(1e-9) * angle, 2.0 * xyz)
 
 
-def tracking_gain(box: torch.Tensor, target: torch.Tensor, weight: torch.Tensor) -> torch.Tensor:
-    """Per-axis least-squares gain through the origin of ``box`` on ``target`` rotation vectors
-    (steps, num_envs, 3), each step weighted by ``weight`` (steps, num_envs): sum w b t / sum w t^2, (3,)."""
-    w = weight[..., None]
-    return (w * box * target).sum(dim=(0, 1)) / (w * target * target).sum(dim=(0, 1)).clamp_min(1e-12)
+def axis_fit(box: torch.Tensor, regressors: list[torch.Tensor], weight: torch.Tensor) -> torch.Tensor:
+    """Per axis, the weighted least-squares line ``box ~ c + sum_k g_k * regressor_k`` over
+    ``box`` and each regressor (steps, num_envs, 3), weights (steps, num_envs): (1 + K, 3), the
+    intercepts ``c`` first, then each regressor's gain (1: followed, 0: ignored or undetermined). The intercept
+    keeps a constant offset (the box held 3 cm low whatever the target) out of the gains, which
+    a fit through the origin would mix into them where the targets' offsets are one-sided."""
+    x = torch.stack([torch.ones_like(box), *regressors], dim=-1).double()     # (steps, num_envs, 3, 1 + K)
+    w = weight.double()[..., None, None]
+    normal = (w[..., None] * x[..., :, None] * x[..., None, :]).sum(dim=(0, 1))  # (3, 1 + K, 1 + K)
+    rhs = (w * x * box.double()[..., None]).sum(dim=(0, 1))                     # (3, 1 + K)
+    # The pseudo-inverse leaves a gain 0 where nothing determines it (no steps, or targets that
+    # never change along that axis).
+    return (torch.linalg.pinv(normal) @ rhs[..., None])[..., 0].T.float()
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -59,6 +68,7 @@ def main(argv: list[str] | None = None) -> int:
     # Rotations from the rest orientation (rest frame) of targets and box, kept for the gains.
     rest_inv = quat_conjugate(obj.default_quat).expand(args.num_envs, 4)
     target_rv, box_rv, target_dp, box_dp, air = [], [], [], [], []
+    next_rv, next_dp = [], []                                        # the targets after the current ones
     with torch.inference_mode():
         for t in range(args.steps):
             obs, _, dones, _ = env.step(policy(obs))
@@ -75,6 +85,8 @@ def main(argv: list[str] | None = None) -> int:
             box_rv.append(rotation_vector(quat_mul(rest_inv, obj.quat_w)))
             target_dp.append(cmd.target_pos - obj.default_pos)
             box_dp.append(obj.pos_w - obj.default_pos)
+            next_rv.append(rotation_vector(quat_mul(rest_inv, cmd.next_target_quat)))
+            next_dp.append(cmd.next_target_pos - obj.default_pos)
             air.append(up)
     n = (args.steps - args.warmup_steps) * args.num_envs    # env steps measured
     mean_all = (total / n).tolist()
@@ -83,25 +95,30 @@ def main(argv: list[str] | None = None) -> int:
     air_share = float(steps_air) / n
     air = torch.stack(air)
 
-    def follow(box: list[torch.Tensor], target: list[torch.Tensor]) -> tuple[list[float], list[float]]:
-        """In-air gains of the box's on the targets' offsets from rest, and the targets' mean |offset|."""
-        box, target = torch.stack(box), torch.stack(target)
+    def follow(box: list[torch.Tensor], target: list[torch.Tensor], following: list[torch.Tensor]):
+        """In the air: the box's gains on the targets' offsets from rest, the targets' mean |offset|,
+        and the gains on the current and the next target fitted together, as lists per axis."""
+        box, target, following = torch.stack(box), torch.stack(target), torch.stack(following)
         mean_target = (target.abs() * air[..., None]).sum(dim=(0, 1)) / steps_air.clamp_min(1.0)
-        return tracking_gain(box, target, air).tolist(), mean_target.tolist()
+        both = axis_fit(box, [target, following], air)
+        return axis_fit(box, [target], air)[1].tolist(), mean_target.tolist(), (both[1].tolist(), both[2].tolist())
 
-    gain_air, target_air = follow(box_rv, target_rv)
-    pos_gain_air, pos_target_air = follow(box_dp, target_dp)
+    gain_air, target_air, rot_lean = follow(box_rv, target_rv, next_rv)
+    pos_gain_air, pos_target_air, pos_lean = follow(box_dp, target_dp, next_dp)
     result = {"checkpoint": str(args.checkpoint), "num_envs": args.num_envs, "steps": args.steps,
               "overrides": args.overrides, "in_air_share": air_share, "mean_abs_rotvec_xyz": mean_all,
               "mean_abs_rotvec_xyz_in_air": mean_air, "mean_abs_rotvec_xyz_on_table": mean_table,
               "tracking_gain_xyz_in_air": gain_air, "mean_abs_target_rotvec_xyz_in_air": target_air,
-              "position_tracking_gain_xyz_in_air": pos_gain_air, "mean_abs_target_offset_xyz_in_air": pos_target_air}
+              "position_tracking_gain_xyz_in_air": pos_gain_air, "mean_abs_target_offset_xyz_in_air": pos_target_air,
+              "rotation_current_next_gains_xyz_in_air": rot_lean, "position_current_next_gains_xyz_in_air": pos_lean}
     fmt = "{:.3f} / {:.3f} / {:.3f}".format
     print(f"rotation error about the box's x / y (grasp) / z axes, mean |component| (rad): all steps {fmt(*mean_all)}; "
           f"box in the air ({air_share:.2f} of the steps) {fmt(*mean_air)}; on the table {fmt(*mean_table)}")
     print(f"in the air, targets' mean |component| from rest {fmt(*target_air)} rad; the box follows them with "
           f"gains {fmt(*gain_air)}; their mean |offset| from the rest position along world x / y / z "
           f"{fmt(*pos_target_air)} m, followed with gains {fmt(*pos_gain_air)}")
+    print(f"fitted on the current and the next target together: rotation {fmt(*rot_lean[0])} and {fmt(*rot_lean[1])}, "
+          f"position {fmt(*pos_lean[0])} and {fmt(*pos_lean[1])}")
     if args.json:
         write_json(args.json, result)
     return 0

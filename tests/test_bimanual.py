@@ -698,18 +698,23 @@ def test_rollout_analyses_refuse_a_rollout_no_longer_than_its_warm_up(capsys):
         assert "--warmup_steps must be in [0, --steps=40), got 50" in capsys.readouterr().err
 
 
-def test_error_axes_tracking_gain_per_axis():
-    from repose_error_axes import tracking_gain
+def test_error_axes_fit_gains_apart_from_a_constant_offset():
+    from repose_error_axes import axis_fit
 
-    # The box follows half of the x targets, all of y, none of z; steps with weight 0 (box on the
-    # table) follow nothing and must not count.
+    # The box follows half of the x targets, all of y, none of z, and sits 3 cm low whatever the
+    # target; steps with weight 0 (box on the table) follow nothing and must not count.
     g = torch.Generator().manual_seed(0)
-    target = torch.rand(50, 8, 3, generator=g) - 0.5
-    box = target * torch.tensor([0.5, 1.0, 0.0])
+    target = torch.rand(50, 8, 3, generator=g)               # one-sided, like the x and z ranges
+    box = target * torch.tensor([0.5, 1.0, 0.0]) + torch.tensor([0.0, 0.0, -0.03])
     weight = (torch.arange(50)[:, None] % 2 == 0).float().expand(50, 8)
     box = torch.where(weight[..., None] > 0, box, torch.zeros_like(box))
-    assert torch.allclose(tracking_gain(box, target, weight), torch.tensor([0.5, 1.0, 0.0]), atol=1e-6)
-    assert torch.allclose(tracking_gain(box, target, torch.ones(50, 8)), torch.tensor([0.5, 1.0, 0.0]) * 0.5, atol=0.1)
+    fit = axis_fit(box, [target], weight)
+    assert torch.allclose(fit, torch.tensor([[0.0, 0.0, -0.03], [0.5, 1.0, 0.0]]), atol=1e-5), fit
+    # Current and next target fitted together: the share that leans towards the next one.
+    following = torch.rand(50, 8, 3, generator=g) - 0.5
+    box = 0.01 + target * torch.tensor([0.6, 1.0, 0.0]) + following * torch.tensor([0.3, 0.0, 0.5])
+    fit = axis_fit(box, [target, following], torch.ones(50, 8))
+    assert torch.allclose(fit, torch.tensor([[0.01] * 3, [0.6, 1.0, 0.0], [0.3, 0.0, 0.5]]), atol=1e-4), fit
 
 
 def test_reorient_hold_log_records_only_holds_seen_from_start_to_end():
