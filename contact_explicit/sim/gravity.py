@@ -20,6 +20,28 @@ def _hinge_mask(mjm: mujoco.MjModel, joints: list[int], what: str) -> torch.Tens
     return torch.tensor([kinds[int(mjm.jnt_type[j])] for j in joints])
 
 
+def _beyond(mjm: mujoco.MjModel, joints: list[int], bodies: list[int]) -> torch.Tensor:
+    """Whether each of ``bodies`` lies beyond each of ``joints``: is the joint's own body or a
+    descendant of it, (num_joints, num_bodies) bool."""
+    beyond = torch.zeros(len(joints), len(bodies), dtype=torch.bool)
+    for row, j in enumerate(joints):
+        root = int(mjm.jnt_bodyid[j])
+        for col, b in enumerate(bodies):
+            a = int(b)
+            while a > root:
+                a = int(mjm.body_parentid[a])
+            beyond[row, col] = a == root
+    return beyond
+
+
+def _body_masses(sim: Simulation) -> torch.Tensor:
+    """Body masses, (num_envs or 1, nbody): a view of the batched field when randomised."""
+    masses = sim.model_fields.get("body_mass")
+    if masses is not None:
+        return masses
+    return torch.tensor(sim.mj_model.body_mass, dtype=torch.float32, device=sim.device)[None]
+
+
 class GravityTorque:
     """The torque (or force, for a slide joint) each of ``joints`` needs to hold the bodies beyond
     it against gravity: the gravity part of MuJoCo's ``qfrc_bias`` on those joints, i.e. its value
@@ -34,15 +56,7 @@ class GravityTorque:
         mjm = sim.mj_model
         hinge = _hinge_mask(mjm, joints, "gravity torques")
         self.sim = sim
-        # Bodies beyond each joint: its own body and every descendant of it.
-        beyond = torch.zeros(len(joints), mjm.nbody, dtype=torch.bool)
-        for row, j in enumerate(joints):
-            root = int(mjm.jnt_bodyid[j])
-            for b in range(mjm.nbody):
-                a = b
-                while a > root:
-                    a = int(mjm.body_parentid[a])
-                beyond[row, b] = a == root
+        beyond = _beyond(mjm, joints, list(range(mjm.nbody)))
         used = beyond.any(dim=0).nonzero().squeeze(1)
         device = sim.device
         self._joints = torch.tensor(joints, dtype=torch.long, device=device)
@@ -50,8 +64,7 @@ class GravityTorque:
         self._beyond = beyond[:, used].float().to(device)                 # (num_joints, num_bodies)
         self._hinge = hinge.to(device)[None, :, None, None]
         self._lift = -torch.tensor(mjm.opt.gravity, dtype=torch.float32, device=device)   # (3,) per kg
-        masses = sim.model_fields.get("body_mass")
-        self._mass = masses if masses is not None else torch.tensor(mjm.body_mass, dtype=torch.float32, device=device)[None]
+        self._mass = _body_masses(sim)
         """Body masses, (num_envs or 1, nbody): a view of the batched field when randomised."""
 
     def __call__(self) -> torch.Tensor:
@@ -81,14 +94,7 @@ class PayloadTorque:
         hinge = _hinge_mask(mjm, joints, "payload torques")
         self.sim = sim
         # Whether each end-effector's site lies beyond each joint (on a body of its subtree).
-        beyond = torch.zeros(len(joints), len(ee_sites))
-        for row, j in enumerate(joints):
-            root = int(mjm.jnt_bodyid[j])
-            for col, s in enumerate(ee_sites):
-                b = int(mjm.site_bodyid[s])
-                while b > root:
-                    b = int(mjm.body_parentid[b])
-                beyond[row, col] = float(b == root)
+        beyond = _beyond(mjm, joints, [int(mjm.site_bodyid[s]) for s in ee_sites]).float()
         device = sim.device
         self._joints = torch.tensor(joints, dtype=torch.long, device=device)
         self._sites = torch.tensor(ee_sites, dtype=torch.long, device=device)
@@ -96,8 +102,7 @@ class PayloadTorque:
         self._hinge = hinge.to(device)[None, :, None, None]
         self._lift = -torch.tensor(mjm.opt.gravity, dtype=torch.float32, device=device)   # (3,) per kg
         self._body = object_body
-        masses = sim.model_fields.get("body_mass")
-        self._mass = masses if masses is not None else torch.tensor(mjm.body_mass, dtype=torch.float32, device=device)[None]
+        self._mass = _body_masses(sim)
         """Body masses, (num_envs or 1, nbody): a view of the batched field when randomised."""
 
     def __call__(self, holding: torch.Tensor) -> torch.Tensor:
