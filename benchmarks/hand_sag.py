@@ -8,9 +8,9 @@ rigid arms (forward kinematics of the action term's targets, plain MuJoCo). The 
 (kp ~ 14 N m/rad) holds the arms' own weight through gravity compensation but not the box's
 (unless ``env.actions.arms.params.payload`` names it), so the hands settle below and inside their
 targets; if the targets' midpoint reaches the target grip where the hands' does not, the shortfall
-is the arms' compliance, not the policy's choice. Per point: the
-mean distance from the target grip, and the least-squares gain (with an intercept) of its offset
-from the rest grip on the target grip's offset, per world axis (1: follows, 0: ignores).
+is the arms' compliance, not the policy's choice. Per point: the mean distance from the target
+grip, and the least-squares gain (with an intercept) of its offset from the rest grip on the target
+grip's offset, per world axis (1: follows, 0: ignores).
 
     python benchmarks/hand_sag.py --checkpoint CKPT --num_envs 32 --steps 500 \\
         cfg/recipes/g1_damped_arms.yaml cfg/recipes/palm_friction.yaml
@@ -18,17 +18,15 @@ from the rest grip on the target grip's offset, per world axis (1: follows, 0: i
 
 from __future__ import annotations
 
-import numpy as np
 import torch
 
 from bimanual_rollout import load_rollout, parse_rollout_args, rollout_parser
+from repose_error_axes import axis_fit
 
-def gains(offset: np.ndarray, target: np.ndarray) -> list[float]:
+
+def gains(offset: torch.Tensor, target: torch.Tensor) -> list[float]:
     """Per-axis least-squares gain (a line with an intercept) of ``offset`` on ``target`` (n, 3): 3 floats."""
-    from repose_error_axes import axis_fit
-
-    o, t = torch.as_tensor(offset)[None], torch.as_tensor(target)[None]
-    return axis_fit(o, [t], torch.ones(o.shape[:2]))[1].tolist()
+    return axis_fit(offset[None], [target[None]], torch.ones(1, offset.shape[0]))[1].tolist()
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -52,9 +50,9 @@ def main(argv: list[str] | None = None) -> int:
     mjm, sites = env.sim.mj_model, env.robot.ee_site_ids
     arm_qpos = mjm.jnt_qposadr[[env.robot.mj_joint_ids[j] for j in arms.joint_ids]]
     local = cmd.local_contacts[0]                                     # (num_ee, 3): repose contacts
-    rest_grip = (obj.default_pos + quat_apply(obj.default_quat.expand(local.shape[0], 4), local)).mean(0).cpu().numpy()
+    rest_grip = (obj.default_pos + quat_apply(obj.default_quat.expand(local.shape[0], 4), local)).mean(0).cpu()
     data = mujoco.MjData(mjm)
-    grip, hands, asked = [], [], []                                   # (3,) per sample
+    grip, hands, asked = [], [], []                                   # (samples, 3) per step sampled
     obs = env.reset()
     policy.reset()
     with torch.inference_mode():
@@ -63,32 +61,32 @@ def main(argv: list[str] | None = None) -> int:
             policy.reset(dones)
             if t < args.warmup_steps or t % args.every:
                 continue
-            held = (~obj.supported).nonzero().flatten().tolist()
+            held = ~obj.supported
             n_ee = local.shape[0]
             points = cmd.target_pos[:, None] + quat_apply(cmd.target_quat[:, None].expand(-1, n_ee, 4),
                                                           local.expand(env.num_envs, -1, -1))   # (num_envs, num_ee, 3)
-            qpos, targets = env.sim.qpos.cpu().numpy(), arms.target.cpu().numpy()
-            for i in held:
-                grip.append(points[i].mean(0).cpu().numpy())
-                for q, out in ((qpos[i], hands), (None, asked)):
-                    data.qpos[:] = qpos[i]
-                    if q is None:
-                        data.qpos[arm_qpos] = targets[i]
-                    mujoco.mj_kinematics(mjm, data)
-                    out.append(data.site_xpos[sites].mean(0).copy())
-    if not grip:
+            grip.append(points[held].mean(1).cpu())
+            hands.append(env.robot.ee_pos_w[held].mean(1).cpu())
+            qpos, targets = env.sim.qpos[held].cpu().numpy(), arms.target[held].cpu().numpy()
+            for q, target in zip(qpos, targets):      # the hands on rigid arms at the joint targets
+                data.qpos[:] = q
+                data.qpos[arm_qpos] = target
+                mujoco.mj_kinematics(mjm, data)
+                asked.append(torch.tensor(data.site_xpos[sites].mean(0), dtype=torch.float32)[None])
+    grip, hands = torch.cat(grip), torch.cat(hands)
+    if len(grip) == 0:
         print("the box was never in the air at a sampled step: nothing to compare")
         return 1
-    grip, hands, asked = np.stack(grip), np.stack(hands), np.stack(asked)
+    asked = torch.cat(asked)
     target_offset = grip - rest_grip
     result = {"checkpoint": str(args.checkpoint), "num_envs": args.num_envs, "steps": args.steps,
               "overrides": args.overrides, "samples": len(grip),
-              "hands_distance_m": float(np.linalg.norm(hands - grip, axis=1).mean()),
-              "targets_distance_m": float(np.linalg.norm(asked - grip, axis=1).mean()),
-              "targets_minus_hands_xyz_m": (asked - hands).mean(axis=0).tolist(),
+              "hands_distance_m": float((hands - grip).norm(dim=1).mean()),
+              "targets_distance_m": float((asked - grip).norm(dim=1).mean()),
+              "targets_minus_hands_xyz_m": (asked - hands).mean(dim=0).tolist(),
               "hands_gain_xyz": gains(hands - rest_grip, target_offset),
               "targets_gain_xyz": gains(asked - rest_grip, target_offset),
-              "target_grip_mean_abs_offset_xyz_m": np.abs(target_offset).mean(axis=0).tolist()}
+              "target_grip_mean_abs_offset_xyz_m": target_offset.abs().mean(dim=0).tolist()}
     fmt = "{:.3f} / {:.3f} / {:.3f}".format
     print(f"{len(grip)} samples with the box in the air; the target grip's mean |offset| from rest "
           f"{fmt(*result['target_grip_mean_abs_offset_xyz_m'])} m (world x / y / z)")
