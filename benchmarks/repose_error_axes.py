@@ -5,13 +5,14 @@ target to the box, as a rotation vector in the box's frame, into its components 
 x (forward), y (the line through the repose grips: the hands hold the +-y faces) and z (up) axes.
 Two point grips cannot turn the box about y except through torsional friction, so a large y
 component says the grip, not the policy's reach, limits the rotation error. Mean |component|
-over all env steps after the first 50, and split into the steps with the box in the air and those
-with it on the table. Beside it, per axis, how far the box follows its targets: the target's and
-the box's rotations from the rest orientation, as rotation vectors in the rest frame, and the
-least-squares gain of the box's on the target's component, a line with an intercept (1: tracked,
-0: ignored, so the error about that axis is about the target's mean |component|); and the same for the position, per world
-axis, on the offsets from the rest position; and both fitted on the current and the next target at
-once (a policy leaning towards the target after the one it is on shows a gain on the next).
+over all env steps after the warm-up (``--warmup_steps``, 50), and split into the steps with the box
+in the air and those with it on the table. Beside it, per axis, how far the box follows its
+targets: the target's and the box's rotations from the rest orientation, as rotation vectors in
+the rest frame, and the least-squares gain of the box's on the target's component, a line with an
+intercept (1: tracked, 0: ignored, so the error about that axis is about the target's mean
+|component|); the same for the position, per world axis, on the offsets from the rest position;
+and both fitted on the current and the next target at once (a policy leaning towards the target
+after the one it is on shows a gain on the next).
 
     python benchmarks/repose_error_axes.py --checkpoint CKPT --num_envs 32 --steps 500 \
         env.actions.arms.params.gravity_compensation=true env.scene.robot=g1_arms_damped
@@ -35,9 +36,10 @@ def rotation_vector(q: torch.Tensor) -> torch.Tensor:
 def axis_fit(box: torch.Tensor, regressors: list[torch.Tensor], weight: torch.Tensor) -> torch.Tensor:
     """Per axis, the weighted least-squares line ``box ~ c + sum_k g_k * regressor_k`` over
     ``box`` and each regressor (steps, num_envs, 3), weights (steps, num_envs): (1 + K, 3), the
-    intercepts ``c`` first, then each regressor's gain (1: followed, 0: ignored or undetermined). The intercept
-    keeps a constant offset (the box held 3 cm low whatever the target) out of the gains, which
-    a fit through the origin would mix into them where the targets' offsets are one-sided."""
+    intercepts ``c`` first, then each regressor's gain (1: followed, 0: ignored or undetermined).
+    The intercept keeps a constant offset (the box held 3 cm low whatever the target) out of the
+    gains, which a fit through the origin would mix into them where the targets' offsets are
+    one-sided."""
     x = torch.stack([torch.ones_like(box), *regressors], dim=-1).double()     # (steps, num_envs, 3, 1 + K)
     w = weight.double()[..., None, None]
     normal = (w[..., None] * x[..., :, None] * x[..., None, :]).sum(dim=(0, 1))  # (3, 1 + K, 1 + K)
