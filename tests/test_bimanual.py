@@ -1146,7 +1146,7 @@ def test_repose_profile_splits_plays_pose_errors(tmp_path):
                                 "env.commands.object_pose.params.pos_range={x: [0.0, 0.0], y: [0.0, 0.0], z: [0.05, 0.05]}",
                                 "env.commands.object_pose.params.rot_range={roll: [0.0, 0.0], pitch: [0.0, 0.0], yaw: [0.0, 0.0]}"]) == 0
     r = json.loads(out.read_text())
-    for key in ("goal", "since_goal", "since_start"):
+    for key in ("goal", "since_goal", "since_start", "first_lift"):
         assert sum(b["share"] for b in r[key]) == pytest.approx(1.0)
         assert sum(b["pos_contribution"] for b in r[key]) == pytest.approx(r["object_pos_error"], rel=1e-9)
         assert sum(b["rot_contribution"] for b in r[key]) == pytest.approx(r["object_rot_error"], rel=1e-9)
@@ -1161,6 +1161,12 @@ def test_repose_profile_splits_plays_pose_errors(tmp_path):
                   for key in ("since_goal", "since_start")}
     assert bool((cumulative["since_goal"] >= cumulative["since_start"] - 1e-12).all()), cumulative
     assert cumulative["since_goal"][0] > cumulative["since_start"][0]     # a goal reached restarts its clock
+    # Every env's episode is counted once by its first lift (none ends inside 200 steps of a 20 s
+    # episode unless the box falls, which starts another); this policy lifts the box within the
+    # 5 s bins, and the steps before the lift sit in the bins of the seconds since the start.
+    assert sum(b["episodes"] for b in r["first_lift"]) >= 4, r["first_lift"]
+    lifted = [b for b in r["first_lift"] if b["bin"] < 5]
+    assert lifted and all(b["in_air"] > 0 for b in lifted), r["first_lift"]
 
 
 def _pitch_quat(angle: float, axis: int = 1) -> torch.Tensor:
@@ -1303,3 +1309,32 @@ def test_hand_sag_finds_the_held_box_below_the_arms_targets(tmp_path):
     r = json.loads(out.read_text())
     assert r["samples"] > 0 and r["targets_minus_hands_xyz_m"][2] > 0.01, r
     assert 0.0 < r["hands_distance_m"] < 0.5 and len(r["hands_gain_xyz"]) == 3, r
+
+
+def test_goal_gain_scales_the_told_goal_and_keeps_its_axes(monkeypatch):
+    import goal_gain
+
+    from contact_explicit.utils.config import resolve_callable
+
+    # The observation function play.py's override names resolves from the repo root.
+    assert resolve_callable("benchmarks.goal_gain:scaled_goal_delta", "test").__name__ == "scaled_goal_delta"
+    # Two envs: a 0.3 rad turn about x and a 1.2 rad one about a tilted axis given as -q.
+    axis = torch.tensor([0.0, 0.6, 0.8])
+    q = torch.stack([torch.tensor([math.cos(0.15), math.sin(0.15), 0.0, 0.0]),
+                     -torch.cat([torch.tensor([math.cos(0.6)]), axis * math.sin(0.6)])])
+    delta = torch.cat([torch.tensor([[0.1, -0.2, 0.05], [0.0, 0.03, 0.2]]), q,
+                       torch.tensor([[0.02, 0.0, 0.0], [0.0, 0.0, -0.1]]), q], dim=1)          # (2, 14)
+    monkeypatch.setattr(goal_gain, "object_goal_delta", lambda env, name: delta.clone())
+    same = goal_gain.scaled_goal_delta(None, "object_pose")
+    assert torch.allclose(same[:, :3], delta[:, :3]) and torch.allclose(same[:, 7:10], delta[:, 7:10])
+    assert quat_angle_error(same[:, 3:7], q).max() < 1e-5
+    out = goal_gain.scaled_goal_delta(None, "object_pose", pos_gain=1.5, rot_gain=2.0)
+    assert torch.allclose(out[:, :3], 1.5 * delta[:, :3]) and torch.allclose(out[:, 7:10], 1.5 * delta[:, 7:10])
+    identity = torch.tensor([[1.0, 0.0, 0.0, 0.0]]).expand(2, 4)
+    for start in (3, 10):
+        angle = quat_angle_error(out[:, start:start + 4], identity)
+        assert torch.allclose(angle, torch.tensor([0.6, 2.4]), atol=1e-5), angle
+        assert torch.allclose(out[1, start + 1:start + 4] / out[1, start + 1:start + 4].norm(), axis, atol=1e-6)
+    # Past a half turn the angle is capped there.
+    capped = goal_gain.scale_rotation(q[1:], 4.0)
+    assert quat_angle_error(capped, identity[:1]).item() == pytest.approx(math.pi, abs=1e-5)
