@@ -1338,3 +1338,27 @@ def test_goal_gain_scales_the_told_goal_and_keeps_its_axes(monkeypatch):
     # Past a half turn the angle is capped there.
     capped = goal_gain.scale_rotation(q[1:], 4.0)
     assert quat_angle_error(capped, identity[:1]).item() == pytest.approx(math.pi, abs=1e-5)
+
+
+def test_goal_gain_per_axis_scales_each_component(monkeypatch):
+    import goal_gain
+
+    # A 1.2 rad turn about (0, 0.6, 0.8): rotation vector (0, 0.72, 0.96); twice about y only gives
+    # (0, 1.44, 0.96), whatever the quaternion's sign.
+    axis = torch.tensor([0.0, 0.6, 0.8])
+    q = torch.cat([torch.tensor([math.cos(0.6)]), axis * math.sin(0.6)])[None]
+    expected = torch.tensor([0.0, 1.44, 0.96])
+    for sign in (1.0, -1.0):
+        out = goal_gain.scale_rotation(sign * q, [1.0, 2.0, 1.0])
+        angle = 2.0 * torch.atan2(out[0, 1:].norm(), out[0, 0])
+        assert angle.item() == pytest.approx(expected.norm().item(), abs=1e-5)
+        assert torch.allclose(out[0, 1:] / out[0, 1:].norm(), expected / expected.norm(), atol=1e-6)
+    # Twice as far forward only: x of both targets' offsets doubled, the rest as told.
+    delta = torch.cat([torch.tensor([[0.1, -0.2, 0.05]]), q, torch.tensor([[0.02, 0.04, -0.1]]), q], dim=1)
+    monkeypatch.setattr(goal_gain, "object_goal_delta", lambda env, name: delta.clone())
+    out = goal_gain.scaled_goal_delta(None, "object_pose", pos_gain=[2.0, 1.0, 1.0])
+    assert torch.allclose(out[0, :3], torch.tensor([0.2, -0.2, 0.05]))
+    assert torch.allclose(out[0, 7:10], torch.tensor([0.04, 0.04, -0.1]))
+    assert torch.allclose(out[:, 3:7], q, atol=1e-6) and torch.allclose(out[:, 10:14], q, atol=1e-6)
+    with pytest.raises(ValueError, match=r"one number or three .*\[1\.0, 2\.0\]"):
+        goal_gain.scaled_goal_delta(None, "object_pose", pos_gain=[1.0, 2.0])
