@@ -262,6 +262,35 @@ def test_reorient_turns_by_the_angle_per_hold_from_the_objects_heading(bimanual_
     assert torch.allclose(cmd.target_pos, obj.default_pos.expand(4, 3))
 
 
+def test_goal_delta_reads_a_turn_the_same_past_half_a_turn_and_for_either_quaternion(bimanual_env):
+    env = bimanual_env
+    env.reset()
+    cmd = env.command_manager.get("object_pose")
+    obj = env.objects["object"]
+    zero = torch.zeros(4)
+    # Boxes turned by 0.1, 3.0, 3.3 and -2.9 rad: quat_from_euler_xyz gives the 3.3 rad one w < 0,
+    # as MuJoCo's integration leaves a box turned on past half a turn, while the hold's target is
+    # built from the wrapped heading (-2.98 rad). Each is written once as q and once as -q.
+    heading = torch.tensor([0.1, 3.0, 3.3, -2.9])
+    turned = quat_mul(obj.default_quat.expand(4, 4), quat_from_euler_xyz(zero, zero, heading))
+    assert turned[2, 0] < 0
+    half_turn, quarter_turn = math.pi / 8, math.pi / 4     # half-angles of the 45 and 90 degree turns
+    expected = torch.tensor([math.cos(half_turn), 0.0, 0.0, math.sin(half_turn),
+                             math.cos(quarter_turn), 0.0, 0.0, math.sin(quarter_turn)]).expand(4, 8)
+    for sign in (1.0, -1.0):
+        cmd.task.fill_(1)
+        cmd.row.fill_(0)
+        cmd.turns.zero_()
+        cmd._refresh()
+        obj.write_state(torch.ones(4, dtype=torch.bool), obj.default_pos.expand(4, 3), sign * turned)
+        env.sim.forward()
+        cmd.time_left_contact.fill_(0.0)
+        env.command_manager.compute(env.step_dt)       # the hold begins: 45 degrees on, then 90
+        delta = mterms.object_goal_delta(env, "object_pose")
+        quats = torch.cat([delta[:, 3:7], delta[:, 10:14]], dim=1)
+        assert torch.allclose(quats, expected, atol=1e-4), (sign, quats)
+
+
 def test_reorient_plan_starts_from_the_heading_a_reset_event_leaves(bimanual_env):
     from contact_explicit.mdp.events import reset_object_pose_uniform
 

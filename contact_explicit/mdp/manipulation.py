@@ -13,7 +13,7 @@ import torch
 from contact_explicit.managers.manager_base import ManagerTerm
 from contact_explicit.mdp.commands.bimanual import BimanualObjectCommand
 from contact_explicit.utils.config import ConfigError
-from contact_explicit.utils.math import quat_apply, quat_apply_inverse, quat_conjugate, quat_mul
+from contact_explicit.utils.math import quat_apply, quat_apply_inverse, quat_conjugate, quat_mul, quat_unique
 
 if TYPE_CHECKING:
     from contact_explicit.envs import ManagerBasedRlEnv
@@ -59,13 +59,18 @@ def object_ang_vel_b(env: "ManagerBasedRlEnv", object_name: str = "object") -> t
 
 def object_goal_delta(env: "ManagerBasedRlEnv", command_name: str) -> torch.Tensor:
     """Current and next target pose relative to the object: position difference in the base
-    frame and orientation difference ``q_obj^-1 q_target``, (num_envs, 14)."""
+    frame and orientation difference ``q_obj^-1 q_target`` with w >= 0, (num_envs, 14).
+
+    The sign matters: the object's quaternion is integrated continuously, so past half a turn
+    about the vertical its w is negative, while reorient targets are built from the wrapped
+    heading; uncanonicalized, the same 45 degree turn would read as q before half a turn and
+    as -q after it (docs/results.md, fifty-seventh session)."""
     cmd = _pose_cmd(env, command_name)
     obj = cmd.object
     inv = quat_conjugate(obj.quat_w)
     parts = []
     for pos, quat in ((cmd.target_pos, cmd.target_quat), (cmd.next_target_pos, cmd.next_target_quat)):
-        parts += [_to_base(env, pos - obj.pos_w), quat_mul(inv, quat)]
+        parts += [_to_base(env, pos - obj.pos_w), quat_unique(quat_mul(inv, quat))]
     return torch.cat(parts, dim=1)
 
 

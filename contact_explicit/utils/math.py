@@ -30,6 +30,11 @@ def quat_conjugate(q: torch.Tensor) -> torch.Tensor:
     return torch.cat([q[..., :1], -q[..., 1:]], dim=-1)
 
 
+def quat_unique(q: torch.Tensor) -> torch.Tensor:
+    """q or -q, whichever has w >= 0: one of the two quaternions of each rotation, (..., 4)."""
+    return torch.where(q[..., :1] < 0, -q, q)
+
+
 def quat_mul(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
     """Hamilton product a * b, (..., 4)."""
     pairs, signs = _constants("quat_mul", a.device, a.dtype)
