@@ -1175,7 +1175,7 @@ def test_repose_profile_splits_plays_pose_errors(tmp_path):
                                 "env.commands.object_pose.params.pos_range={x: [0.0, 0.0], y: [0.0, 0.0], z: [0.05, 0.05]}",
                                 "env.commands.object_pose.params.rot_range={roll: [0.0, 0.0], pitch: [0.0, 0.0], yaw: [0.0, 0.0]}"]) == 0
     r = json.loads(out.read_text())
-    for key in ("goal", "since_goal", "since_start", "first_lift"):
+    for key in ("goal", "since_goal", "since_start", "first_lift", "episode_goals"):
         assert sum(b["share"] for b in r[key]) == pytest.approx(1.0)
         assert sum(b["pos_contribution"] for b in r[key]) == pytest.approx(r["object_pos_error"], rel=1e-9)
         assert sum(b["rot_contribution"] for b in r[key]) == pytest.approx(r["object_rot_error"], rel=1e-9)
@@ -1196,6 +1196,14 @@ def test_repose_profile_splits_plays_pose_errors(tmp_path):
     assert sum(b["episodes"] for b in r["first_lift"]) >= 4, r["first_lift"]
     lifted = [b for b in r["first_lift"] if b["bin"] < 5]
     assert lifted and all(b["in_air"] > 0 for b in lifted), r["first_lift"]
+    # The same episodes by the goals they reached: none ended inside the rollout, so all sit in the
+    # last bin, "still running" (repose_profile.MAX_GOAL_BIN).
+    assert [b["bin"] for b in r["episode_goals"]] == [repose_profile.MAX_GOAL_BIN], r["episode_goals"]
+    assert r["episode_goals"][0]["episodes"] == sum(b["episodes"] for b in r["first_lift"])
+    # The hands start off the box and close on their contact points within the first seconds
+    # (the first second is play.py's warm-up, not measured).
+    by_second = {b["bin"]: b["hand_to_contact"] for b in r["since_start"]}
+    assert by_second[1] > 3 * by_second[3] and by_second[3] < 0.06, by_second
 
 
 def _pitch_quat(angle: float, axis: int = 1) -> torch.Tensor:
@@ -1304,6 +1312,25 @@ def test_reachability_split_by_ik_error_classes():
     assert [r["reached_share"] for r in rows] == pytest.approx([0.5, 1.0, 0.0])
 
 
+def test_reachability_split_by_component_takes_thirds_by_size():
+    from repose_reachability import COMPONENTS, split_by_component
+
+    # Six targets: forward offsets 0.01-0.06 m (sizes), the rest zero but the y rotations, whose
+    # sizes order them the other way round; the two largest forward offsets are the missed ones.
+    components = np.zeros((6, len(COMPONENTS)))
+    components[:, 0] = [0.01, 0.02, 0.03, 0.04, 0.05, 0.06]
+    components[:, 4] = [0.6, -0.5, 0.4, -0.3, 0.2, -0.1]
+    sums = np.array([[10.0, 0.1 * k, 0.2 * k] for k in range(1, 7)]) * np.array([1.0, 10.0, 10.0])
+    reached = np.array([True, True, True, True, False, False])
+    split = split_by_component(components, sums, reached)
+    forward, turn = split["offset_x"], split["rotvec_y"]
+    assert [r["targets"] for r in forward] == [2, 2, 2] and [r["targets"] for r in turn] == [2, 2, 2]
+    assert [r["reached_share"] for r in forward] == pytest.approx([1.0, 1.0, 0.0])
+    assert [r["reached_share"] for r in turn] == pytest.approx([0.0, 1.0, 1.0])
+    assert [r["pos_error"] for r in forward] == pytest.approx([0.15, 0.35, 0.55])
+    assert sum(r["step_share"] for r in forward) == pytest.approx(1.0)
+
+
 def test_reachability_splits_plays_pose_error_over_targets(tmp_path):
     import repose_reachability
 
@@ -1322,6 +1349,18 @@ def test_reachability_splits_plays_pose_error_over_targets(tmp_path):
     assert 0.0 < first["reached_share"] < 1.0, first      # goals reached; each env's last target still held
     assert first["pos_error"] == pytest.approx(r["object_pos_error"], rel=1e-6)
     assert first["rot_error"] == pytest.approx(r["object_rot_error"], rel=1e-6)
+    # By component, over the targets whose end was seen: each env's last target, still held at the
+    # rollout's end, is left out (4 of them), and no episode ends inside 200 steps, so every target
+    # left was reached. The targets lie 5 cm straight up, level: offset z is 0.05 in every class
+    # that holds any, the turns are all near zero.
+    groups = r["by_target_component"]
+    assert "first" in groups and set(groups) <= {"first", "later"}
+    seen = sum(c["targets"] for g in groups.values() for c in g["offset_z"])
+    assert seen == first["targets"] - 4 and seen >= 2, groups
+    for group in groups.values():
+        assert all(c["reached_share"] == 1.0 for c in group["offset_x"] if c["targets"]), group["offset_x"]
+        assert all(c["size_from"] == pytest.approx(0.05) for c in group["offset_z"][1:] if c["targets"]), group["offset_z"]
+        assert all(c["size_to"] < 1e-3 for c in group["rotvec_y"][:2]), group["rotvec_y"]
 
 
 def test_hand_sag_finds_the_held_box_below_the_arms_targets(tmp_path):
@@ -1391,3 +1430,30 @@ def test_goal_gain_per_axis_scales_each_component(monkeypatch):
     assert torch.allclose(out[:, 3:7], q, atol=1e-6) and torch.allclose(out[:, 10:14], q, atol=1e-6)
     with pytest.raises(ValueError, match=r"one number or three .*\[1\.0, 2\.0\]"):
         goal_gain.scaled_goal_delta(None, "object_pose", pos_gain=[1.0, 2.0])
+
+
+def test_displaced_starts_shift_a_share_of_the_boxes_and_leave_held_starts_alone():
+    torch.manual_seed(0)
+    env = make_env(small_task("Humanoid-Bimanual", 64, overrides=(
+        "cfg/recipes/displaced_starts.yaml", "env.events.object_displaced.params.fraction=0.5",
+        "env.events.hands_on_object.params.fraction=0.25")), device="cpu", verbose=False)
+    env.reset()
+    obj = env.objects["object"]
+    offset = obj.pos_w - obj.default_pos                                   # (64, 3)
+    turn = yaw_from_quat(quat_mul(quat_conjugate(obj.default_quat).expand(64, 4), obj.quat_w))
+    held = offset[:, 2] > 0.04                                             # squeezed 5 cm up
+    moved = ~held & ((offset[:, :2].abs() > 1e-4).any(dim=1) | (turn.abs() > 1e-4))
+    # Held starts (arms posed on the box by IK) place the box themselves, straight above its rest
+    # pose, after the displacement: every env whose arms start posed has its box up.
+    arms_posed = (env.robot.joint_pos - env.robot.default_joint_pos).abs().max(dim=1).values > 0.05
+    assert 4 <= int(arms_posed.sum()) <= 28 and bool((held == arms_posed).all()), (arms_posed, held)
+    assert offset[held, :2].abs().max() < 1e-5 and turn[held].abs().max() < 1e-4
+    # About half of the others start shifted and turned on the table within the recipe's ranges.
+    assert 10 <= int(moved.sum()) <= 40, moved.sum()
+    assert bool((offset[moved, 0].abs() <= 0.05 + 1e-6).all() and (offset[moved, 1].abs() <= 0.08 + 1e-6).all())
+    assert turn[moved].abs().max() <= 0.5 + 1e-4 and offset[~held, 2].abs().max() < 1e-5
+    rest = ~held & ~moved
+    assert int(rest.sum()) >= 10
+    with pytest.raises(ConfigError, match=r"fraction must be in \[0, 1\], got 1.5"):
+        from contact_explicit.mdp.events import reset_object_pose_uniform
+        reset_object_pose_uniform(env, torch.ones(64, dtype=torch.bool), {}, fraction=1.5)

@@ -139,6 +139,11 @@ env:
                                                         success_goals: 3.0, failure_goals: 1.0}}
 
   events:
+    # Off (null). cfg/recipes/displaced_starts.yaml fills it in: a share of the episodes start with
+    # the box at rest on the table shifted and turned from its rest pose, as a box lost from the
+    # hands lands (docs/results.md, fifty-seventh session). Its place here, before hands_on_object,
+    # lets the held starts place the box themselves.
+    object_displaced: null
     # Off (fraction 0). fraction > 0 starts that share of the episodes as repose with both hands
     # squeezing the box, `lift` m up: reference-state starts for the first lift (docs/experiments.md),
     # e.g. env.events.hands_on_object.params.fraction=0.25. Squeezed 6 cm in (9 N a hand): the

@@ -57,13 +57,22 @@ def reset_root_state_uniform(env: "ManagerBasedRlEnv", env_mask: torch.Tensor,
 
 
 def reset_object_pose_uniform(env: "ManagerBasedRlEnv", env_mask: torch.Tensor,
-                              pose_range: dict[str, tuple[float, float]], object_name: str = "object") -> None:
+                              pose_range: dict[str, tuple[float, float]], object_name: str = "object",
+                              fraction: float = 1.0) -> None:
     """Scene object at rest at its default pose + uniform offsets: x, y, z in the world frame (m),
-    roll, pitch, yaw about the default orientation's axes (rad). Commands read the object at their
-    reset, which follows the reset events (a reorient plan starts from the drawn heading)."""
+    roll, pitch, yaw about the default orientation's axes (rad), in a random ``fraction`` of the
+    envs reset (the others keep the pose their reset gave; 0: off, no random draw). Commands read
+    the object at their reset, which follows the reset events (a reorient plan starts from the
+    drawn heading)."""
     if object_name not in env.objects:
         raise ConfigError(f"reset_object_pose_uniform: unknown object '{object_name}'; "
                           f"scene objects: {', '.join(env.objects) or '(none)'}")
+    if not 0.0 <= fraction <= 1.0:
+        raise ConfigError(f"reset_object_pose_uniform: fraction must be in [0, 1], got {fraction}")
+    if fraction == 0.0:
+        return
+    if fraction < 1.0:
+        env_mask = env_mask & (torch.rand(env.num_envs, device=env.device) < fraction)
     obj = env.objects[object_name]
     obj.write_state(env_mask, *offset_pose(obj.default_pos, obj.default_quat, _uniform(env, pose_range)))
 
