@@ -313,6 +313,21 @@ def test_reorient_plan_starts_from_the_heading_a_reset_event_leaves(bimanual_env
     assert torch.allclose(yaw_from_quat(cmd.next_target_quat), torch.full((4,), 0.5 + math.pi / 4), atol=1e-4)
     # The contact points are turned for that hold: the multiple of 90 degrees nearest 0.5 + 22.5 degrees.
     assert torch.allclose(cmd.grasp_yaw, torch.full((4,), math.pi / 2))
+    # A box the reset left shifted on the table turns where it stands: the turns' targets are at
+    # its start position (rest height), not back at the rest position.
+    reset_object_pose_uniform(env, everyone, {"x": (0.04, 0.04), "y": (-0.06, -0.06), "yaw": (0.5, 0.5)})
+    cmd._task_probs.copy_(torch.tensor([0.0, 1.0]))
+    try:
+        cmd.reset(everyone)
+    finally:
+        cmd._task_probs.copy_(probs)
+    start = obj.default_pos + torch.tensor([0.04, -0.06, 0.0])
+    assert torch.allclose(cmd.target_pos, start.expand(4, 3), atol=1e-5)
+    assert torch.allclose(cmd.next_target_pos, start.expand(4, 3), atol=1e-5)
+    assert torch.allclose(cmd.pos_error, torch.zeros(4), atol=1e-5)
+    cmd.task.fill_(1)
+    cmd._plan_turn(everyone, cmd.heading)                 # a later hold: still there
+    assert torch.allclose(cmd.target_pos, start.expand(4, 3), atol=1e-5)
     with pytest.raises(ConfigError, match="unknown object 'box'.*object"):
         reset_object_pose_uniform(env, everyone, {"yaw": (0.0, 0.0)}, object_name="box")
     with pytest.raises(ConfigError, match="unknown range key 'heading'"):

@@ -8,8 +8,8 @@ Two tasks, drawn per environment:
   with the object within ``pos_threshold`` and ``rot_threshold`` of the current target while both
   hands touch it (``repose_goal_per_command``; or at once whenever it is, with that off).
 * ``reorient``: the hands alternate between a detach command and a hold command. Each hold
-  command asks for the object to turn ``reorient_angle`` about the vertical, on the table, from
-  the heading it has when the hold begins (the plan is re-anchored on the object, so one missed
+  command asks for the object to turn ``reorient_angle`` about the vertical, on the table where
+  it stood when the episode began (``reorient_pos``), from the heading it has when the hold begins (the plan is re-anchored on the object, so one missed
   turn does not leave every later target further out of reach); the plan moves on to detach once
   that pose is reached (or the plan is overdue). Before each hold the hands regrasp: the contact
   points move to the faces that the shape's yaw symmetry puts where the nominal ones are, so that
@@ -195,6 +195,9 @@ class BimanualObjectCommand(ContactGoalBase):
         self._rest_quat_inv = quat_conjugate(rest_quat)
         self._rest_quat_2 = rest_quat.expand(2, N, 4)
         self._turns_ahead = p.reorient_angle * torch.tensor([[1.0], [2.0]], device=dev)
+        self.reorient_pos = self.object.default_pos.expand(N, 3).clone()
+        """Reorient: where the object turns, world frame, (num_envs, 3): its place on the table when
+        the episode began, the rest position unless a reset event moved it."""
         self.target_pos = torch.zeros(N, 3, device=dev)
         """Object target position, world frame, (num_envs, 3)."""
         self.target_quat = torch.zeros(N, 4, device=dev)
@@ -310,8 +313,7 @@ class BimanualObjectCommand(ContactGoalBase):
     def _plan_turn(self, mask: torch.Tensor, heading: torch.Tensor) -> None:
         """Reorient: one turn from ``heading`` (the object's, (num_envs,)) and the turn after it, where ``mask`` is set."""
         turned = self._turns_from(heading)
-        rest_pos, _ = self._rest()
-        self._set_targets(mask, rest_pos, turned[0], rest_pos, turned[1])
+        self._set_targets(mask, self.reorient_pos, turned[0], self.reorient_pos, turned[1])
 
     # Errors --------------------------------------------------------------------------------
 
@@ -483,18 +485,20 @@ class BimanualObjectCommand(ContactGoalBase):
         self.overdue.masked_fill_(env_mask, 0.0)
         self.turns.masked_fill_(env_mask, 0.0)
         self.goal_ended.masked_fill_(env_mask, False)
-        # Reorient plans from the object's heading as the reset left it: the rest pose unless a
-        # reset event turned it (e.g. mdp.reset_object_pose_uniform).
+        # Reorient plans from the object's heading and place as the reset left them: the rest pose
+        # unless a reset event moved it (e.g. mdp.reset_object_pose_uniform). Its turns stay there,
+        # at the rest height; repose targets stay relative to the rest pose.
         heading = self.heading
         masked_assign_(self.grasp_yaw, env_mask, self._grasp_yaw_for(heading) * (self.task == 1))
-        # Repose: two targets from the bank. Reorient: the object as it stands until the first hold,
-        # then one turn from there (targets at the rest position).
         rest_pos, _ = self._rest()
+        masked_assign_(self.reorient_pos, env_mask[:, None], torch.cat([self.object.pos_w[:, :2], rest_pos[:, 2:]], dim=1))
+        # Repose: two targets from the bank. Reorient: the object as it stands until the first hold,
+        # then one turn from there.
         as_is, first_turn = self._turns_from(heading - self.params.reorient_angle)
         (pos, quat), (next_pos, next_quat) = self._repose_target(), self._repose_target()
         r = (self.task == 0)[:, None]
-        self._set_targets(env_mask, torch.where(r, pos, rest_pos), torch.where(r, quat, as_is),
-                          torch.where(r, next_pos, rest_pos), torch.where(r, next_quat, first_turn))
+        self._set_targets(env_mask, torch.where(r, pos, self.reorient_pos), torch.where(r, quat, as_is),
+                          torch.where(r, next_pos, self.reorient_pos), torch.where(r, next_quat, first_turn))
         self._draw_duration(env_mask, self.params.command_duration)
 
     def refresh(self) -> None:
