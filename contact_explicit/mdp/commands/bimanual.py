@@ -9,11 +9,12 @@ Two tasks, drawn per environment:
   hands touch it (``repose_goal_per_command``; or at once whenever it is, with that off).
 * ``reorient``: the hands alternate between a detach command and a hold command. Each hold
   command asks for the object to turn ``reorient_angle`` about the vertical, on the table where
-  it stood when the episode began (``reorient_pos``), from the heading it has when the hold begins (the plan is re-anchored on the object, so one missed
-  turn does not leave every later target further out of reach); the plan moves on to detach once
-  that pose is reached (or the plan is overdue). Before each hold the hands regrasp: the contact
-  points move to the faces that the shape's yaw symmetry puts where the nominal ones are, so that
-  turn after turn each hand keeps to its own side of the object.
+  it stood when the episode began (``reorient_pos``), from the heading it has when the hold
+  begins (the plan is re-anchored on the object, so one missed turn does not leave every later
+  target further out of reach); the plan moves on to detach once that pose is reached (or the
+  plan is overdue). Before each hold the hands regrasp: the contact points move to the faces
+  that the shape's yaw symmetry puts where the nominal ones are, so that turn after turn each
+  hand keeps to its own side of the object.
 
 Contact locations are points in the object frame (between regrasps), so they move with the object: a point
 ``contact_offset`` outside the surface (trimesh, any shape), pushed out along the normal to where
