@@ -25,6 +25,7 @@ from collections.abc import Sequence
 import torch
 
 from contact_explicit.mdp.manipulation import object_goal_delta
+from contact_explicit.utils.math import quat_from_rotvec, quat_to_rotvec
 
 
 def _gains(gain: float | Sequence[float], like: torch.Tensor) -> torch.Tensor:
@@ -41,14 +42,9 @@ def scale_rotation(q: torch.Tensor, gain: float | Sequence[float]) -> torch.Tens
     """Unit quaternions (w first) ``q`` (n, 4) with their rotation vectors scaled by ``gain``, one
     number (the angle scaled about the same axis) or one per axis of ``q``'s frame; capped at a
     half turn; ``q`` and ``-q`` give the same result."""
-    q = q * torch.where(q[:, :1] < 0, -1.0, 1.0)   # the short way round
-    sin_half = q[:, 1:].norm(dim=1, keepdim=True)
-    half = torch.atan2(sin_half, q[:, :1])
-    rotvec = 2.0 * half * q[:, 1:] / sin_half.clamp_min(1e-12) * _gains(gain, q)
+    rotvec = quat_to_rotvec(q) * _gains(gain, q)
     angle = rotvec.norm(dim=1, keepdim=True)
-    axis = rotvec / angle.clamp_min(1e-12)
-    half = (0.5 * angle).clamp(max=math.pi / 2)
-    return torch.cat([torch.cos(half), axis * torch.sin(half)], dim=1)
+    return quat_from_rotvec(rotvec * (angle.clamp(max=math.pi) / angle.clamp_min(1e-12)))
 
 
 def scaled_goal_delta(env, command_name: str, pos_gain: float | Sequence[float] = 1.0,

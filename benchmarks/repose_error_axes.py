@@ -24,13 +24,7 @@ import torch
 
 from bimanual_rollout import load_rollout, parse_rollout_args, rollout_parser
 
-def rotation_vector(q: torch.Tensor) -> torch.Tensor:
-    """Axis times angle (rad) of unit quaternions ``q`` (..., 4), w first, angle in [0, pi]."""
-    q = torch.where(q[..., :1] < 0, -q, q)             # the shorter of the two rotations
-    xyz = q[..., 1:]
-    sin_half = xyz.norm(dim=-1, keepdim=True)
-    angle = 2.0 * torch.atan2(sin_half, q[..., :1])
-    return torch.where(sin_half > 1e-9, xyz / sin_half.clamp_min(1e-9) * angle, 2.0 * xyz)
+from contact_explicit.utils.math import quat_to_rotvec
 
 
 def axis_fit(box: torch.Tensor, regressors: list[torch.Tensor], weight: torch.Tensor) -> torch.Tensor:
@@ -78,16 +72,16 @@ def main(argv: list[str] | None = None) -> int:
             if t < args.warmup_steps:
                 continue
             # Target to box, in the box's frame: q_box = q_target * q_err.
-            err = rotation_vector(quat_mul(quat_conjugate(cmd.target_quat), obj.quat_w)).abs()   # (num_envs, 3)
+            err = quat_to_rotvec(quat_mul(quat_conjugate(cmd.target_quat), obj.quat_w)).abs()   # (num_envs, 3)
             up = (~obj.supported).float()
             total += err.sum(dim=0)
             total_air += (err * up[:, None]).sum(dim=0)
             steps_air += up.sum()
-            target_rv.append(rotation_vector(quat_mul(rest_inv, cmd.target_quat)))
-            box_rv.append(rotation_vector(quat_mul(rest_inv, obj.quat_w)))
+            target_rv.append(quat_to_rotvec(quat_mul(rest_inv, cmd.target_quat)))
+            box_rv.append(quat_to_rotvec(quat_mul(rest_inv, obj.quat_w)))
             target_dp.append(cmd.target_pos - obj.default_pos)
             box_dp.append(obj.pos_w - obj.default_pos)
-            next_rv.append(rotation_vector(quat_mul(rest_inv, cmd.next_target_quat)))
+            next_rv.append(quat_to_rotvec(quat_mul(rest_inv, cmd.next_target_quat)))
             next_dp.append(cmd.next_target_pos - obj.default_pos)
             air.append(up)
     n = (args.steps - args.warmup_steps) * args.num_envs    # env steps measured

@@ -117,11 +117,10 @@ def main(argv: list[str] | None = None) -> int:
     args = parse_rollout_args(p, argv)
 
     from bimanual_reach import worse_hand_ik_error
-    from repose_error_axes import rotation_vector
 
     from contact_explicit.rl.evaluate import evaluate
     from contact_explicit.utils.io import write_json
-    from contact_explicit.utils.math import quat_conjugate, quat_mul
+    from contact_explicit.utils.math import quat_conjugate, quat_mul, quat_to_rotvec
 
     loaded = load_rollout(args, "repose")
     if loaded is None:
@@ -137,7 +136,7 @@ def main(argv: list[str] | None = None) -> int:
                                              reached[measured].numpy(), first[measured].numpy(), held[measured].numpy())
     obj = env.objects["object"]
     rest_inv = quat_conjugate(obj.default_quat.cpu()).expand(len(quat), 4)
-    components = torch.cat([pos - obj.default_pos.cpu(), rotation_vector(quat_mul(rest_inv, quat))], dim=1).numpy()
+    components = torch.cat([pos - obj.default_pos.cpu(), quat_to_rotvec(quat_mul(rest_inv, quat))], dim=1).numpy()
     groups = {"first": first & ~held, "later": ~first & ~held}          # targets whose end was seen
     by_component = {g: split_by_component(components[m], sums[m], reached[m]) for g, m in groups.items() if m.any()}
     ik = worse_hand_ik_error(env, env.command_manager.terms["object_pose"], "arms", start_qpos, pos, quat)

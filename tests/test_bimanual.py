@@ -721,7 +721,7 @@ def test_reach_survey_reports_shares_and_rejects_unknown_terms(capsys):
 
 
 def test_error_axes_split_a_rotation_into_its_axis_components():
-    from repose_error_axes import rotation_vector
+    from contact_explicit.utils.math import quat_from_rotvec, quat_to_rotvec
 
     # 0.3 rad about y, 0.5 rad about -x, and a turn past pi, which is the shorter one the other way.
     q = torch.stack([quat_from_euler_xyz(torch.tensor(0.0), torch.tensor(0.3), torch.tensor(0.0)),
@@ -729,7 +729,9 @@ def test_error_axes_split_a_rotation_into_its_axis_components():
                      quat_from_euler_xyz(torch.tensor(0.0), torch.tensor(0.0), torch.tensor(4.0)),
                      torch.tensor([1.0, 0.0, 0.0, 0.0])])
     expected = torch.tensor([[0.0, 0.3, 0.0], [-0.5, 0.0, 0.0], [0.0, 0.0, 4.0 - 2 * math.pi], [0.0, 0.0, 0.0]])
-    assert torch.allclose(rotation_vector(q), expected, atol=1e-5)
+    assert torch.allclose(quat_to_rotvec(q), expected, atol=1e-5)
+    # and back: the same rotations (as q or -q), identity included
+    assert quat_angle_error(quat_from_rotvec(expected), q).max() < 1e-5
 
 
 def test_rollout_analyses_refuse_a_rollout_no_longer_than_its_warm_up(capsys):

@@ -35,6 +35,23 @@ def quat_unique(q: torch.Tensor) -> torch.Tensor:
     return torch.where(q[..., :1] < 0, -q, q)
 
 
+def quat_to_rotvec(q: torch.Tensor) -> torch.Tensor:
+    """Axis times angle (rad, in [0, pi]) of unit quaternions ``q`` (..., 4), w first: the shorter
+    of the two rotations, so ``q`` and ``-q`` give the same vector, (..., 3)."""
+    q = quat_unique(q)
+    xyz = q[..., 1:]
+    sin_half = xyz.norm(dim=-1, keepdim=True)
+    angle = 2.0 * torch.atan2(sin_half, q[..., :1])
+    return torch.where(sin_half > 1e-9, xyz / sin_half.clamp_min(1e-9) * angle, 2.0 * xyz)
+
+
+def quat_from_rotvec(v: torch.Tensor) -> torch.Tensor:
+    """Unit quaternions (w first) of rotation vectors ``v`` (..., 3), axis times angle (rad), (..., 4)."""
+    angle = v.norm(dim=-1, keepdim=True)
+    axis = v / angle.clamp_min(1e-12)
+    return torch.cat([torch.cos(0.5 * angle), axis * torch.sin(0.5 * angle)], dim=-1)
+
+
 def quat_mul(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
     """Hamilton product a * b, (..., 4)."""
     pairs, signs = _constants("quat_mul", a.device, a.dtype)
