@@ -77,14 +77,14 @@ class TargetLog:
         return tuple(torch.cat(parts) for parts in zip(*closed))
 
 
-def split_by_ik(ik_error: np.ndarray, sums: np.ndarray, reached: np.ndarray,
-                edges: tuple[float, ...] = IK_EDGES, name: str = "ik") -> list[dict]:
-    """Targets in classes of the worse hand's IK error (m), (T,), at ``edges``: per class its share of
-    the targets and of the measured steps (``sums`` (T, 3): steps, summed position and rotation
-    errors), its step-mean errors and the share of its targets reached (``reached`` (T,)). Any other
-    per-target value splits the same way, its classes named ``{name}_from`` and ``{name}_to``."""
+def split_targets(values: np.ndarray, sums: np.ndarray, reached: np.ndarray, edges: tuple[float, ...],
+                  name: str) -> list[dict]:
+    """Targets in classes of a per-target value >= 0 (``values`` (T,), e.g. the worse hand's IK
+    error in m) at ``edges``, each class named by ``{name}_from`` and ``{name}_to``: per class its
+    share of the targets and of the measured steps (``sums`` (T, 3): steps, summed position and
+    rotation errors), its step-mean errors and the share of its targets reached (``reached`` (T,))."""
     bounds = (0.0, *edges, np.inf)
-    cls = np.digitize(ik_error, edges)                 # 0: below edges[0], ...
+    cls = np.digitize(values, edges)                   # 0: below edges[0], ...
     total_steps = max(sums[:, 0].sum(), 1.0)
     rows = []
     for c in range(len(bounds) - 1):
@@ -103,12 +103,12 @@ COMPONENTS = ("offset_x", "offset_y", "offset_z", "rotvec_x", "rotvec_y", "rotve
 
 
 def split_by_component(components: np.ndarray, sums: np.ndarray, reached: np.ndarray) -> dict[str, list[dict]]:
-    """:func:`split_by_ik` on each column's size of ``components`` (T, 6; :data:`COMPONENTS`), in
+    """:func:`split_targets` on each column's size of ``components`` (T, 6; :data:`COMPONENTS`), in
     thirds of the targets (edges at the sizes' terciles)."""
     out = {}
     for i, key in enumerate(COMPONENTS):
         size = np.abs(components[:, i])
-        out[key] = split_by_ik(size, sums, reached, tuple(np.quantile(size, [1 / 3, 2 / 3]).tolist()), name="size")
+        out[key] = split_targets(size, sums, reached, tuple(np.quantile(size, [1 / 3, 2 / 3]).tolist()), "size")
     return out
 
 
@@ -140,7 +140,7 @@ def main(argv: list[str] | None = None) -> int:
     groups = {"first": first & ~held, "later": ~first & ~held}          # targets whose end was seen
     by_component = {g: split_by_component(components[m], sums[m], reached[m]) for g, m in groups.items() if m.any()}
     ik = worse_hand_ik_error(env, env.command_manager.terms["object_pose"], "arms", start_qpos, pos, quat)
-    rows = split_by_ik(ik, sums, reached)
+    rows = split_targets(ik, sums, reached, IK_EDGES, "ik")
     print(f"{len(ik)} targets with measured steps; by the worse hand's IK error from the default pose:")
     print("  IK error (m)   targets  share  steps  pos (m)  rot (rad)  reached")
     fmt = lambda v, f: "-" if v is None else format(v, f)   # noqa: E731
@@ -148,8 +148,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"  {r['ik_from']:.2f}-{r['ik_to']:<6.2f}  {r['targets']:7d}  {r['target_share']:5.2f}  {r['step_share']:5.2f}"
               f"  {fmt(r['pos_error'], '7.3f')}  {fmt(r['rot_error'], '9.3f')}  {fmt(r['reached_share'], '7.2f')}")
     for group, split in by_component.items():
-        print(f"{group} targets whose end was seen ({int(groups[group].sum())}), in thirds by the size of each component from rest (offsets in m along "
-              f"world x / y / z, rotation vector in rad about the rest frame's axes): reached; pos (m); rot (rad)")
+        print(f"{group} targets whose end was seen ({int(groups[group].sum())}), in thirds by the size of each "
+              f"component from rest (offsets in m along world x / y / z, rotation vector in rad about the rest "
+              f"frame's axes): reached; pos (m); rot (rad)")
         for key, classes in split.items():
             print(f"  {key:8s}  " + "  |  ".join(
                 f"{r['size_from']:.2f}-{min(r['size_to'], 9.99):.2f}: {fmt(r['reached_share'], '.2f')}; "

@@ -1316,12 +1316,12 @@ def test_palm_friction_recipe_sets_the_torsional_friction_of_hand_object_contact
 
 
 def test_reachability_split_by_ik_error_classes():
-    from repose_reachability import split_by_ik
+    from repose_reachability import IK_EDGES, split_targets
 
     # Four targets: two within 1 cm, one at 2 cm, one at 10 cm; steps and summed errors by hand.
     ik = np.array([0.0, 0.005, 0.02, 0.10])
     sums = np.array([[10.0, 1.0, 2.0], [30.0, 1.0, 4.0], [20.0, 2.0, 2.0], [40.0, 8.0, 4.0]])
-    rows = split_by_ik(ik, sums, np.array([True, False, True, False]))
+    rows = split_targets(ik, sums, np.array([True, False, True, False]), IK_EDGES, "ik")
     assert [r["targets"] for r in rows] == [2, 1, 1]
     assert [r["step_share"] for r in rows] == pytest.approx([0.4, 0.2, 0.4])
     assert [r["pos_error"] for r in rows] == pytest.approx([0.05, 0.1, 0.2])
